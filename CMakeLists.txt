@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.22)
+project(vantage VERSION 0.1.0 LANGUAGES CXX)
+
+# Project-wide settings live on targets (see vantage_module()); nothing global
+# beyond the language standard and the default build type.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VANTAGE_NATIVE "Compile with -march=native (not portable)" OFF)
+option(VANTAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VANTAGE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(VantageDependencies)
+include(VantageModule)
+
+add_subdirectory(geometry)
+add_subdirectory(coverage)
+add_subdirectory(layout)
+add_subdirectory(runtime)
+add_subdirectory(cli)
+
+if(VANTAGE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(VantageInstall)

@@ -1,0 +1,54 @@
+#pragma once
+// Room geometry in the world frame (m): the solids that block the view. Every
+// primitive can be turned into triangles for ray casting.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace vantage::geometry {
+
+// A box rotated by `yaw` (rad) about the world z axis through its centre.
+struct Box {
+  std::string name;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Constant(0.5);
+  double yaw = 0.0;
+  bool Contains(const Eigen::Vector3d& p_world) const;
+};
+
+// A simple floor-plan polygon (xy, CCW or CW) extruded from z_min to z_max.
+struct ExtrudedPolygon {
+  std::string name;
+  std::vector<Eigen::Vector2d> xy;
+  double z_min = 0.0;
+  double z_max = 1.0;
+  bool Contains(const Eigen::Vector3d& p_world) const;
+};
+
+struct TriangleMesh {
+  std::string name;  // the file it came from, or the primitive's name
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<Eigen::Vector3i> triangles;  // indices into vertices
+
+  void Append(const TriangleMesh& other);
+  size_t num_triangles() const { return triangles.size(); }
+};
+
+TriangleMesh Triangulate(const Box& box);
+// Ear-clipped caps plus side quads; precondition: simple polygon, >= 3 vertices.
+TriangleMesh Triangulate(const ExtrudedPolygon& prism);
+
+struct Room {
+  std::vector<Box> boxes;
+  std::vector<ExtrudedPolygon> prisms;
+  std::vector<TriangleMesh> meshes;  // loaded from files (OBJ/PLY/OFF/STL)
+
+  bool empty() const { return boxes.empty() && prisms.empty() && meshes.empty(); }
+  // Everything as one triangle soup (for Embree and the naive reference).
+  TriangleMesh Triangulate() const;
+  // True when p is inside a box or prism (meshes are surfaces: not tested).
+  bool InsideSolid(const Eigen::Vector3d& p_world) const;
+};
+
+}  // namespace vantage::geometry

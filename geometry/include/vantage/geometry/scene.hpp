@@ -1,0 +1,79 @@
+#pragma once
+// The in-memory scene: everything one planning problem needs. Loaded and
+// validated by scene_io.hpp; plain data, const => thread-safe.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/geometry/camera_model.hpp"
+#include "vantage/geometry/rail.hpp"
+#include "vantage/geometry/room.hpp"
+#include "vantage/geometry/units.hpp"
+
+namespace vantage::geometry {
+
+// Bounds of each camera's state (radians) and the paper's readjust box.
+struct StateBounds {
+  double pitch_min = DegToRad(10.0);
+  double pitch_max = DegToRad(30.0);
+  double yaw_offset_min = DegToRad(-70.0);
+  double yaw_offset_max = DegToRad(70.0);
+  double readjust_s_m = 0.5;                     // paper x_b
+  double readjust_pitch = DegToRad(15.0);   // paper theta_b
+  double readjust_yaw = DegToRad(15.0);     // paper psi_b
+};
+
+struct RoiBox {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+};
+
+struct RoiPolygon {  // floor polygon with a z range
+  std::vector<Eigen::Vector2d> xy;
+  double z_min = 0.0;
+  double z_max = 0.0;
+};
+
+enum class OctomapCells { kFree, kOccupied };
+
+// Region of interest: grid points (x0 + i*step, y0 + j*step, z0 + k*step) inside
+// any box/polygon, minus exclusions and room solids. Grid origin: the minimum
+// corner of the union of the shapes. Points on a shape's boundary are included.
+struct RoiSpec {
+  double step_m = 0.1;
+  std::vector<RoiBox> boxes;
+  std::vector<RoiPolygon> polygons;
+  std::vector<Box> exclusions;
+  std::optional<std::string> octomap_file;  // absolute path after loading
+  OctomapCells octomap_cells = OctomapCells::kFree;
+};
+
+struct FaceRequirement {
+  bool enabled = false;
+  double max_angle_rad = 0.5235987755982988;  // 30 deg (paper eq. 8)
+  double direction_step_rad = 0.17453292519943295;  // 10 deg
+  double height_m = 1.6;  // face height for the 3-D visibility test, m
+};
+
+struct Requirements {
+  int k = 1;               // every point seen by >= k cameras
+  bool occlusion = true;   // cast rays against the room
+  FaceRequirement face;
+};
+
+struct Scene {
+  std::string name;
+  std::string source_path;  // the scene file, for messages and relative paths
+  Room room;
+  std::vector<Rail> rails;
+  CameraModel camera;
+  StateBounds bounds;
+  RoiSpec roi;
+  Requirements requirements;
+
+  const Rail* FindRail(const std::string& id) const;
+};
+
+}  // namespace vantage::geometry

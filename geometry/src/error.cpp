@@ -1,0 +1,31 @@
+#include "vantage/geometry/error.hpp"
+
+#include <utility>
+
+namespace vantage::geometry {
+namespace {
+
+std::string Format(const std::string& file, int line, const std::string& field,
+                   const std::string& problem) {
+  // Appends one piece at a time: GCC 12 warns (-Wrestrict, a false positive) on
+  // chained operator+ here.
+  std::string out;
+  out.append(file);
+  if (line > 0) out.append(":").append(std::to_string(line));
+  out.append(": ");
+  if (!field.empty()) out.append(field).append(": ");
+  out.append(problem);
+  return out;
+}
+
+}  // namespace
+
+InputError::InputError(std::string file, int line, std::string field,
+                       std::string problem)
+    : std::runtime_error(Format(file, line, field, problem)),
+      file_(std::move(file)),
+      line_(line),
+      field_(std::move(field)),
+      problem_(std::move(problem)) {}
+
+}  // namespace vantage::geometry

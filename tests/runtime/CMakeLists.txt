@@ -1,0 +1,1 @@
+# Tests of runtime/ are added here.
