@@ -1,0 +1,16 @@
+#pragma once
+// Private helpers implemented in mesh_io.cpp, the one file that includes CGAL
+// (CGAL headers compile slowly; keeping them in one translation unit keeps the
+// rest of the module fast to build).
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace vantage::geometry::detail {
+
+// True when `xy` (>= 3 vertices, implicitly closed) is a simple polygon: no two
+// edges meet except consecutive ones at their shared vertex. Exact predicates, so
+// touching or collinear-overlapping edges are detected reliably.
+bool IsSimplePolygon(const std::vector<Eigen::Vector2d>& xy);
+
+}  // namespace vantage::geometry::detail

@@ -1,0 +1,739 @@
+// Scene file (YAML, docs/scene-format.md) -> Scene, validating as it goes. Every
+// problem is reported once, at the first place it is found, as
+// `file:line: field.path: what is wrong (got X)`.
+
+#include "vantage/geometry/scene_io.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mesh_io_detail.hpp"
+#include "vantage/geometry/error.hpp"
+#include "vantage/geometry/units.hpp"
+
+namespace vantage::geometry {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kFormatVersion = 1;
+
+struct Context {
+  std::string file;      // for messages
+  std::string base_dir;  // relative paths in the file are resolved here
+};
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string Quoted(const std::string& s) {
+  constexpr size_t kMax = 40;
+  return "\"" + (s.size() > kMax ? s.substr(0, kMax) + "..." : s) + "\"";
+}
+
+bool IsQuoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
+
+// How a node looks, for "(got X)".
+std::string Describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      if (IsQuoted(n)) return Quoted(n.Scalar());
+      return n.Scalar().size() > 40 ? n.Scalar().substr(0, 40) + "..." : n.Scalar();
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(n.size()) +
+             (n.size() == 1 ? " item" : " items");
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "nothing";
+  }
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// A node with its field path and the line to report (1-based).
+class Value {
+ public:
+  // `line` is used when the node has no position of its own (null values are
+  // marked on the next token's line) or when `prefer_line`: a map's values are
+  // reported on their key's line, so `camera:` rather than its first entry.
+  Value(const Context* ctx, YAML::Node node, std::string path, int line,
+        bool prefer_line = false)
+      : ctx_(ctx), node_(std::move(node)), path_(std::move(path)) {
+    const YAML::Mark mark = node_.Mark();
+    const bool own = !prefer_line && !node_.IsNull() && mark.line >= 0;
+    line_ = own ? mark.line + 1 : line;
+  }
+
+  const std::string& path() const { return path_; }
+  int line() const { return line_; }
+  const YAML::Node& node() const { return node_; }
+  const Context* ctx() const { return ctx_; }
+
+  [[noreturn]] void Fail(const std::string& problem) const {
+    throw InputError(ctx_->file, line_, path_, problem);
+  }
+  // Appends "(got <this value>)".
+  [[noreturn]] void FailGot(const std::string& problem) const {
+    Fail(problem + " (got " + Describe(node_) + ")");
+  }
+
+  double Number() const {
+    if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected a number");
+    double v = 0.0;
+    if (!YAML::convert<double>::decode(node_, v)) FailGot("expected a number");
+    if (!std::isfinite(v)) FailGot("must be a finite number");
+    return v;
+  }
+  double NumberAtLeast(double lo) const {
+    const double v = Number();
+    if (v < lo) FailGot("must be >= " + Num(lo));
+    return v;
+  }
+  double Positive() const {
+    const double v = Number();
+    if (!(v > 0.0)) FailGot("must be > 0");
+    return v;
+  }
+  // lo < v < hi (open interval) or lo < v <= hi.
+  double NumberIn(double lo, double hi, bool hi_inclusive, const char* unit) const {
+    const double v = Number();
+    if (!(v > lo && (hi_inclusive ? v <= hi : v < hi)))
+      FailGot("must be in (" + Num(lo) + ", " + Num(hi) + (hi_inclusive ? "]" : ")") +
+              unit);
+    return v;
+  }
+  long long Integer() const {
+    if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected an integer");
+    long long v = 0;
+    if (!YAML::convert<long long>::decode(node_, v)) FailGot("expected an integer");
+    return v;
+  }
+  bool Bool() const {
+    if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected true or false");
+    bool v = false;
+    if (!YAML::convert<bool>::decode(node_, v)) FailGot("expected true or false");
+    return v;
+  }
+  std::string String() const {
+    if (!node_.IsScalar()) FailGot("expected a text value");
+    if (node_.Scalar().empty()) FailGot("must not be empty");
+    return node_.Scalar();
+  }
+  std::string OneOf(std::initializer_list<const char*> choices) const {
+    const std::string s = String();
+    std::string list;
+    for (const char* c : choices) {
+      if (s == c) return s;
+      list += (list.empty() ? "" : ", ") + std::string(c);
+    }
+    FailGot("expected one of: " + list);
+  }
+
+  // A list; its items carry paths `path[i]`.
+  std::vector<Value> List(size_t min_items = 0) const {
+    if (!node_.IsSequence()) FailGot("expected a list");
+    if (node_.size() < min_items)
+      FailGot("expected at least " + std::to_string(min_items) +
+              (min_items == 1 ? " item" : " items"));
+    std::vector<Value> items;
+    const YAML::Node& seq = node_;  // const: operator[] must not insert
+    for (size_t i = 0; i < seq.size(); ++i)
+      items.emplace_back(ctx_, seq[i], path_ + "[" + std::to_string(i) + "]", line_);
+    return items;
+  }
+  // A list of exactly n numbers.
+  std::vector<double> Numbers(size_t n) const {
+    if (!node_.IsSequence() || node_.size() != n)
+      FailGot("expected a list of " + std::to_string(n) + " numbers");
+    std::vector<double> out;
+    for (const Value& item : List()) out.push_back(item.Number());
+    return out;
+  }
+  Eigen::Vector3d Vec3() const {
+    const auto v = Numbers(3);
+    return {v[0], v[1], v[2]};
+  }
+  Eigen::Vector2d Vec2() const {
+    const auto v = Numbers(2);
+    return {v[0], v[1]};
+  }
+  // [lo, hi] with lo <= hi (or lo < hi when `strict`).
+  std::pair<double, double> Range(bool strict) const {
+    const auto v = Numbers(2);
+    if (strict ? !(v[0] < v[1]) : !(v[0] <= v[1]))
+      Fail(std::string("the range is empty: the first value must be ") +
+           (strict ? "<" : "<=") + " the second (got [" + Num(v[0]) + ", " + Num(v[1]) +
+           "])");
+    return {v[0], v[1]};
+  }
+
+ private:
+  const Context* ctx_;
+  YAML::Node node_;
+  std::string path_;
+  int line_ = 0;
+};
+
+// A map whose keys are checked against the allowed set on construction
+// (unknown and duplicate keys are errors).
+class Map {
+ public:
+  Map(const Value& self, std::initializer_list<const char*> allowed) : self_(self) {
+    if (!self.node().IsMap()) self.FailGot("expected a map of keys");
+    for (auto it = self.node().begin(); it != self.node().end(); ++it) {
+      // Copies: `it->first` lives in a temporary proxy.
+      const YAML::Node key = it->first;
+      const YAML::Node value = it->second;
+      const int key_line = key.Mark().line >= 0 ? key.Mark().line + 1 : self.line();
+      if (!key.IsScalar())
+        throw InputError(self.ctx()->file, key_line, self.path(),
+                         "keys must be plain names (got " + Describe(key) + ")");
+      const std::string name = key.Scalar();
+      const std::string path = Join(name);
+      if (std::find_if(allowed.begin(), allowed.end(),
+                       [&](const char* a) { return name == a; }) == allowed.end())
+        throw InputError(
+            self.ctx()->file, key_line, path,
+            "unknown key (got " + Quoted(name) + Suggest(name, allowed) + ")");
+      for (const auto& e : entries_)
+        if (e.first == name)
+          throw InputError(self.ctx()->file, key_line, path,
+                           "duplicate key (first given on line " +
+                               std::to_string(e.second.line()) + ")");
+      entries_.emplace_back(name, Value(self.ctx(), value, path, key_line,
+                                        /*prefer_line=*/true));
+    }
+  }
+
+  const Value& self() const { return self_; }
+  bool Has(const char* key) const { return Find(key) != nullptr; }
+  std::optional<Value> Get(const char* key) const {
+    const Value* v = Find(key);
+    return v ? std::optional<Value>(*v) : std::nullopt;
+  }
+  Value Need(const char* key) const {
+    if (const Value* v = Find(key)) return *v;
+    throw InputError(self_.ctx()->file, self_.line(), Join(key),
+                     "required key is missing");
+  }
+
+ private:
+  std::string Join(const std::string& key) const {
+    return self_.path().empty() ? key : self_.path() + "." + key;
+  }
+  const Value* Find(const char* key) const {
+    for (const auto& e : entries_)
+      if (e.first == key) return &e.second;
+    return nullptr;
+  }
+  static std::string Suggest(const std::string& name,
+                             std::initializer_list<const char*> allowed) {
+    const char* best = nullptr;
+    size_t best_d = 3;  // suggest only close matches
+    for (const char* a : allowed) {
+      const size_t d = EditDistance(name, a);
+      if (d < best_d) best_d = d, best = a;
+    }
+    if (best) return std::string(", did you mean ") + Quoted(best) + "?";
+    std::string list;
+    for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+    return ", expected one of: " + list;
+  }
+
+  Value self_;
+  std::vector<std::pair<std::string, Value>> entries_;
+};
+
+std::string Resolve(const Context& ctx, const std::string& file) {
+  fs::path p(file);
+  if (p.is_relative()) p = fs::path(ctx.base_dir) / p;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(p, ec);
+  return (ec ? p : abs).lexically_normal().string();
+}
+
+// A file named by `v` that must exist; returns its resolved path.
+std::string ExistingFile(const Value& v) {
+  const std::string given = v.String();
+  const std::string path = Resolve(*v.ctx(), given);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) v.Fail("file not found (got " + Quoted(given) + ")");
+  if (!fs::is_regular_file(path, ec))
+    v.Fail("not a regular file (got " + Quoted(given) + ")");
+  return path;
+}
+
+double SignedArea(const std::vector<Eigen::Vector2d>& xy) {
+  double a = 0.0;
+  for (size_t i = 0, n = xy.size(); i < n; ++i)
+    a += xy[i].x() * xy[(i + 1) % n].y() - xy[(i + 1) % n].x() * xy[i].y();
+  return 0.5 * a;
+}
+
+// A simple floor-plan polygon with >= 3 vertices and non-zero area.
+std::vector<Eigen::Vector2d> ParsePolygon(const Value& v) {
+  const std::vector<Value> items = v.List();
+  if (items.size() < 3) v.FailGot("a polygon needs at least 3 vertices");
+  std::vector<Eigen::Vector2d> xy;
+  for (const Value& item : items) xy.push_back(item.Vec2());
+  // Polygons are implicitly closed; a repeated first vertex at the end is allowed.
+  if (xy.size() > 3 && xy.front() == xy.back()) xy.pop_back();
+  if (!detail::IsSimplePolygon(xy))
+    v.Fail("the polygon is not simple: edges cross, touch or repeat a vertex (got " +
+           std::to_string(xy.size()) + " vertices)");
+  if (std::abs(SignedArea(xy)) <= 0.0) v.Fail("the polygon has zero area");
+  return xy;
+}
+
+// Room-style box: {name, center + size | min + max, yaw_deg}.
+Box ParseBox(const Value& v, const std::string& default_name) {
+  const Map m(v, {"name", "center", "size", "min", "max", "yaw_deg"});
+  Box box;
+  box.name = m.Has("name") ? m.Need("name").String() : default_name;
+  const bool by_center = m.Has("center") || m.Has("size");
+  const bool by_corners = m.Has("min") || m.Has("max");
+  if (by_center && by_corners)
+    v.Fail("give either center and size, or min and max, not both");
+  if (by_center) {
+    box.center = m.Need("center").Vec3();
+    const Value size = m.Need("size");
+    const Eigen::Vector3d s = size.Vec3();
+    if (!(s.array() > 0.0).all())
+      size.Fail("every size must be > 0 (got [" + Num(s.x()) + ", " + Num(s.y()) + ", " +
+                Num(s.z()) + "])");
+    box.half_extents = 0.5 * s;
+  } else if (by_corners) {
+    const Eigen::Vector3d lo = m.Need("min").Vec3();
+    const Value max = m.Need("max");
+    const Eigen::Vector3d hi = max.Vec3();
+    for (int c = 0; c < 3; ++c)
+      if (!(hi[c] > lo[c]))
+        max.Fail(std::string("max.") + "xyz"[c] + " must exceed min." + "xyz"[c] +
+                 " (got " + Num(hi[c]) + " <= " + Num(lo[c]) + ")");
+    box.center = 0.5 * (lo + hi);
+    box.half_extents = 0.5 * (hi - lo);
+  } else {
+    v.Fail("a box needs center and size, or min and max");
+  }
+  if (auto yaw = m.Get("yaw_deg")) box.yaw = DegToRad(yaw->Number());
+  return box;
+}
+
+Room ParseRoom(const Value& v) {
+  const Map m(v, {"boxes", "prisms", "meshes"});
+  Room room;
+  if (auto boxes = m.Get("boxes")) {
+    for (const Value& b : boxes->List()) room.boxes.push_back(ParseBox(b, b.path()));
+  }
+  if (auto prisms = m.Get("prisms")) {
+    for (const Value& p : prisms->List()) {
+      const Map pm(p, {"name", "xy", "z"});
+      ExtrudedPolygon prism;
+      prism.name = pm.Has("name") ? pm.Need("name").String() : p.path();
+      prism.xy = ParsePolygon(pm.Need("xy"));
+      std::tie(prism.z_min, prism.z_max) = pm.Need("z").Range(/*strict=*/true);
+      room.prisms.push_back(std::move(prism));
+    }
+  }
+  if (auto meshes = m.Get("meshes")) {
+    for (const Value& item : meshes->List()) {
+      const Map mm(item, {"name", "file", "scale", "translate", "yaw_deg"});
+      const Value file = mm.Need("file");
+      const std::string path = ExistingFile(file);
+      TriangleMesh mesh;
+      try {
+        mesh = LoadMesh(path);
+      } catch (const InputError& e) {
+        file.Fail(e.what());
+      }
+      Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+      if (auto s = mm.Get("scale")) {
+        if (s->node().IsSequence()) {
+          scale = s->Vec3();
+          if (!(scale.array() > 0.0).all()) s->FailGot("every scale factor must be > 0");
+        } else {
+          scale.setConstant(s->Positive());
+        }
+      }
+      Eigen::Vector3d translate = Eigen::Vector3d::Zero();
+      if (auto t = mm.Get("translate")) translate = t->Vec3();
+      double yaw = 0.0;
+      if (auto y = mm.Get("yaw_deg")) yaw = DegToRad(y->Number());
+      const Eigen::Matrix3d r =
+          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      for (auto& p : mesh.vertices)
+        p = (r * p.cast<double>().cwiseProduct(scale) + translate).cast<float>();
+      mesh.name = mm.Has("name") ? mm.Need("name").String() : file.String();
+      room.meshes.push_back(std::move(mesh));
+    }
+  }
+  return room;
+}
+
+Rail ParseRail(const Value& v) {
+  const Map m(v, {"id", "vertices", "height", "closed", "inward", "corner_zone_m"});
+  const std::string id = m.Need("id").String();
+  const Value vertices = m.Need("vertices");
+  const std::vector<Value> items = vertices.List();
+  if (items.size() < 2) vertices.FailGot("a rail needs at least 2 vertices");
+  const std::optional<Value> height = m.Get("height");
+  const bool planar = items[0].node().IsSequence() && items[0].node().size() == 2;
+  std::vector<Eigen::Vector3d> p;
+  if (planar) {
+    if (!height)
+      vertices.Fail(
+          "vertices are [x, y]: give the rail's `height`, or [x, y, z] vertices");
+    const double z = height->Number();
+    for (const Value& item : items) {
+      if (item.node().IsSequence() && item.node().size() == 3)
+        item.Fail("mixes [x, y, z] with [x, y] vertices (got a list of 3 items)");
+      const Eigen::Vector2d xy = item.Vec2();
+      p.emplace_back(xy.x(), xy.y(), z);
+    }
+  } else {
+    for (const Value& item : items) {
+      if (item.node().IsSequence() && item.node().size() == 2)
+        item.Fail("mixes [x, y] with [x, y, z] vertices (got a list of 2 items)");
+      if (!(item.node().IsSequence() && item.node().size() == 3))
+        item.FailGot("expected [x, y] or [x, y, z]");
+      p.push_back(item.Vec3());
+    }
+    if (height)
+      height->Fail(
+          "`height` conflicts with per-vertex heights: give [x, y] vertices "
+          "with `height`, or [x, y, z] vertices without it");
+  }
+  const bool closed = m.Has("closed") ? m.Need("closed").Bool() : false;
+  const InwardSide inward = m.Need("inward").OneOf({"left", "right"}) == "left"
+                                ? InwardSide::kLeft
+                                : InwardSide::kRight;
+
+  double total = 0.0;
+  for (size_t i = 1; i < p.size(); ++i) total += (p[i] - p[i - 1]).head<2>().norm();
+  if (closed) total += (p.front() - p.back()).head<2>().norm();
+  if (!(total > 0.0))
+    vertices.Fail("the rail has zero length (got " + std::to_string(p.size()) +
+                  " vertices at the same xy)");
+  // Zero-length edges have no direction, hence no inward normal. A closed rail
+  // may repeat its first vertex at the end.
+  double shortest = INFINITY;
+  for (size_t i = 1; i < p.size(); ++i) {
+    const double len = (p[i] - p[i - 1]).head<2>().norm();
+    const bool closing_repeat = closed && i + 1 == p.size() && p[i] == p[0];
+    if (len <= 0.0 && !closing_repeat)
+      items[i].Fail("zero-length edge: same xy as vertex " + std::to_string(i - 1) +
+                    " (got [" + Num(p[i].x()) + ", " + Num(p[i].y()) + "])");
+    if (!closing_repeat) shortest = std::min(shortest, len);
+  }
+  if (closed) {
+    const bool repeated = p.back() == p.front();
+    const size_t distinct = p.size() - (repeated ? 1 : 0);
+    if (distinct < 3)
+      vertices.Fail("a closed rail needs at least 3 distinct vertices (got " +
+                    std::to_string(distinct) + ")");
+    if (!repeated) {
+      const double len = (p.front() - p.back()).head<2>().norm();
+      if (len <= 0.0)
+        items.back().Fail(
+            "same xy as vertex 0 but a different height: the closing "
+            "edge has zero length");
+      shortest = std::min(shortest, len);
+    }
+  }
+  double corner_zone = 0.05;
+  if (auto cz = m.Get("corner_zone_m")) {
+    corner_zone = cz->NumberAtLeast(0.0);
+    if (!(corner_zone < 0.5 * shortest))
+      cz->Fail("must be < half the shortest edge, or corner zones overlap (got " +
+               Num(corner_zone) + ", shortest edge " + Num(shortest) + " m)");
+  }
+  return Rail(id, std::move(p), closed, inward, corner_zone);
+}
+
+std::vector<Rail> ParseRails(const Value& v) {
+  std::vector<Rail> rails;
+  std::vector<int> lines;
+  for (const Value& item : v.List(1)) {
+    rails.push_back(ParseRail(item));
+    for (size_t j = 0; j + 1 < rails.size(); ++j)
+      if (rails[j].id() == rails.back().id())
+        item.Fail("duplicate rail id (got " + Quoted(rails.back().id()) +
+                  ", also used on line " + std::to_string(lines[j]) + ")");
+    lines.push_back(item.line());
+  }
+  return rails;
+}
+
+CameraModel ParseCamera(const Value& v) {
+  const Map m(v, {"name", "hfov_deg", "vfov_deg", "depth_min", "depth_max", "resolution",
+                  "tolerances", "reduced_fov"});
+  CameraModel cam;
+  if (auto name = m.Get("name")) cam.name = name->String();
+  cam.hfov_rad = DegToRad(m.Need("hfov_deg").NumberIn(0.0, 180.0, false, " deg"));
+  cam.vfov_rad = DegToRad(m.Need("vfov_deg").NumberIn(0.0, 180.0, false, " deg"));
+  cam.min_depth_m = m.Need("depth_min").NumberAtLeast(0.0);
+  const Value depth_max = m.Need("depth_max");
+  cam.max_depth_m = depth_max.Number();
+  if (!(cam.max_depth_m > cam.min_depth_m))
+    depth_max.Fail("must exceed depth_min (got " + Num(cam.max_depth_m) +
+                   " <= " + Num(cam.min_depth_m) + ")");
+  if (auto res = m.Get("resolution")) {
+    if (!res->node().IsSequence() || res->node().size() != 2)
+      res->FailGot("expected [width, height] in pixels");
+    const std::vector<Value> wh = res->List();
+    for (const Value& px : wh)
+      if (px.Integer() <= 0 || px.Integer() > 1000000) px.FailGot("must be in [1, 1e6]");
+    cam.width_px = static_cast<int>(wh[0].Integer());
+    cam.height_px = static_cast<int>(wh[1].Integer());
+  }
+  if (auto tol = m.Get("tolerances")) {
+    const Map t(*tol, {"angle_deg", "roll_deg", "translation_m"});
+    if (auto a = t.Get("angle_deg")) {
+      const double deg = a->NumberAtLeast(0.0);
+      if (!(deg < 45.0)) a->FailGot("must be < 45 deg");
+      cam.tolerances.angle_rad = DegToRad(deg);
+    }
+    if (auto r = t.Get("roll_deg"))
+      cam.tolerances.roll_rad = DegToRad(r->NumberAtLeast(0.0));
+    if (auto d = t.Get("translation_m"))
+      cam.tolerances.translation_m = d->NumberAtLeast(0.0);
+  }
+  if (auto red = m.Get("reduced_fov")) {
+    const Map r(*red,
+                {"x_min", "x_max", "half_h_deg", "half_v_deg", "margin_y", "margin_z"});
+    FovLimits f;
+    const Value x_min = r.Need("x_min");
+    f.x_min = x_min.NumberAtLeast(0.0);
+    const Value x_max = r.Need("x_max");
+    f.x_max = x_max.Number();
+    if (!(f.x_max > f.x_min))
+      x_max.Fail("must exceed x_min (got " + Num(f.x_max) + " <= " + Num(f.x_min) + ")");
+    const Value half_h = r.Need("half_h_deg");
+    const double h = half_h.NumberIn(0.0, 90.0, false, " deg");
+    const Value half_v = r.Need("half_v_deg");
+    const double vv = half_v.NumberIn(0.0, 90.0, false, " deg");
+    f.tan_half_h = std::tan(DegToRad(h));
+    f.tan_half_v = std::tan(DegToRad(vv));
+    f.margin_y = r.Has("margin_y") ? r.Need("margin_y").NumberAtLeast(0.0) : 0.0;
+    f.margin_z = r.Has("margin_z") ? r.Need("margin_z").NumberAtLeast(0.0) : 0.0;
+    // The reduced field of view must lie inside the full one.
+    if (f.x_min < cam.min_depth_m)
+      x_min.Fail("must be >= camera.depth_min (got " + Num(f.x_min) + " < " +
+                 Num(cam.min_depth_m) + ")");
+    if (f.x_max > cam.max_depth_m)
+      x_max.Fail("must be <= camera.depth_max (got " + Num(f.x_max) + " > " +
+                 Num(cam.max_depth_m) + ")");
+    if (DegToRad(h) > 0.5 * cam.hfov_rad)
+      half_h.Fail("must be <= hfov_deg / 2 (got " + Num(h) + " > " +
+                  Num(0.5 * RadToDeg(cam.hfov_rad)) + ")");
+    if (DegToRad(vv) > 0.5 * cam.vfov_rad)
+      half_v.Fail("must be <= vfov_deg / 2 (got " + Num(vv) + " > " +
+                  Num(0.5 * RadToDeg(cam.vfov_rad)) + ")");
+    cam.explicit_reduced = f;
+  }
+  if (const std::string problem = cam.validate(); !problem.empty())
+    v.Fail(problem + (cam.explicit_reduced
+                          ? ""
+                          : " (in the reduced FOV derived from the tolerances)"));
+  return cam;
+}
+
+StateBounds ParseBounds(const Value& v) {
+  const Map m(v, {"pitch_deg", "yaw_offset_deg", "readjust"});
+  StateBounds b;
+  auto range_in = [](const Value& r, double lo, double hi) {
+    const auto [a, c] = r.Range(/*strict=*/false);
+    if (a < lo || c > hi)
+      r.Fail("must lie within [" + Num(lo) + ", " + Num(hi) + "] deg (got [" + Num(a) +
+             ", " + Num(c) + "])");
+    return std::make_pair(DegToRad(a), DegToRad(c));
+  };
+  if (auto p = m.Get("pitch_deg"))
+    std::tie(b.pitch_min, b.pitch_max) = range_in(*p, -90, 90);
+  if (auto y = m.Get("yaw_offset_deg"))
+    std::tie(b.yaw_offset_min, b.yaw_offset_max) = range_in(*y, -180, 180);
+  if (auto r = m.Get("readjust")) {
+    const Map rm(*r, {"s_m", "pitch_deg", "yaw_deg"});
+    if (auto s = rm.Get("s_m")) b.readjust_s_m = s->NumberAtLeast(0.0);
+    if (auto p = rm.Get("pitch_deg")) b.readjust_pitch = DegToRad(p->NumberAtLeast(0.0));
+    if (auto y = rm.Get("yaw_deg")) b.readjust_yaw = DegToRad(y->NumberAtLeast(0.0));
+  }
+  return b;
+}
+
+// OctoMap files start with a fixed comment line; checking it catches a wrong
+// file early without linking OctoMap here (coverage/ reads the cells).
+void CheckOctomapHeader(const Value& file, const std::string& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  std::getline(in, first);
+  const std::string expected =
+      binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  if (!in || first.rfind(expected, 0) != 0)
+    file.Fail("not an OctoMap ." + std::string(binary ? "bt" : "ot") +
+              " file: the first line must start with " + Quoted(expected) + " (got " +
+              Quoted(first) + ")");
+}
+
+RoiSpec ParseRoi(const Value& v) {
+  const Map m(v, {"step", "boxes", "polygons", "exclude", "octomap"});
+  RoiSpec roi;
+  roi.step_m = m.Need("step").Positive();
+  if (auto boxes = m.Get("boxes")) {
+    for (const Value& b : boxes->List()) {
+      const Map bm(b, {"min", "max"});
+      RoiBox box;
+      box.min = bm.Need("min").Vec3();
+      const Value max = bm.Need("max");
+      box.max = max.Vec3();
+      for (int c = 0; c < 3; ++c)
+        if (box.max[c] < box.min[c])
+          max.Fail(std::string("empty box: max.") + "xyz"[c] + " < min." + "xyz"[c] +
+                   " (got " + Num(box.max[c]) + " < " + Num(box.min[c]) + ")");
+      roi.boxes.push_back(box);
+    }
+  }
+  if (auto polygons = m.Get("polygons")) {
+    for (const Value& p : polygons->List()) {
+      const Map pm(p, {"xy", "z"});
+      RoiPolygon poly;
+      poly.xy = ParsePolygon(pm.Need("xy"));
+      std::tie(poly.z_min, poly.z_max) = pm.Need("z").Range(/*strict=*/false);
+      roi.polygons.push_back(std::move(poly));
+    }
+  }
+  if (auto ex = m.Get("exclude")) {
+    for (const Value& b : ex->List()) roi.exclusions.push_back(ParseBox(b, b.path()));
+  }
+  if (auto oct = m.Get("octomap")) {
+    const Map om(*oct, {"file", "cells"});
+    const Value file = om.Need("file");
+    const std::string path = ExistingFile(file);
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext != ".bt" && ext != ".ot")
+      file.Fail("expected an OctoMap .bt or .ot file (got " + Quoted(file.String()) +
+                ")");
+    CheckOctomapHeader(file, path, ext == ".bt");
+    roi.octomap_file = path;
+    if (auto cells = om.Get("cells"))
+      roi.octomap_cells = cells->OneOf({"free", "occupied"}) == "free"
+                              ? OctomapCells::kFree
+                              : OctomapCells::kOccupied;
+  }
+  if (roi.boxes.empty() && roi.polygons.empty() && !roi.octomap_file)
+    v.Fail("empty region of interest: give at least one of boxes, polygons or octomap");
+  return roi;
+}
+
+Requirements ParseRequirements(const Value& v) {
+  const Map m(v, {"k", "occlusion", "face"});
+  Requirements r;
+  if (auto k = m.Get("k")) {
+    const long long kk = k->Integer();
+    if (kk < 1 || kk > 1000) k->FailGot("must be in [1, 1000]");
+    r.k = static_cast<int>(kk);
+  }
+  if (auto o = m.Get("occlusion")) r.occlusion = o->Bool();
+  if (auto f = m.Get("face")) {
+    const Map fm(*f, {"enabled", "max_angle_deg", "direction_step_deg", "height"});
+    r.face.enabled = fm.Has("enabled") ? fm.Need("enabled").Bool() : true;
+    if (auto a = fm.Get("max_angle_deg"))
+      r.face.max_angle_rad = DegToRad(a->NumberIn(0.0, 90.0, true, " deg"));
+    if (auto s = fm.Get("direction_step_deg"))
+      r.face.direction_step_rad = DegToRad(s->NumberIn(0.0, 180.0, true, " deg"));
+    if (auto h = fm.Get("height")) r.face.height_m = h->Number();
+  }
+  return r;
+}
+
+void ParseUnits(const Value& v) {
+  const Map m(v, {"length", "angle"});
+  if (auto l = m.Get("length")) l->OneOf({"m"});
+  if (auto a = m.Get("angle")) a->OneOf({"deg"});
+}
+
+Scene ParseRoot(const Context& ctx, const YAML::Node& root) {
+  if (root.IsNull()) throw InputError(ctx.file, 1, "", "the scene file is empty");
+  const Value top(&ctx, root, "", 1);
+  const Map m(top, {"version", "name", "units", "room", "rails", "camera", "bounds",
+                    "roi", "requirements"});
+  const Value version = m.Need("version");
+  if (version.Integer() != kFormatVersion)
+    version.FailGot("unsupported scene format version, expected " +
+                    std::to_string(kFormatVersion));
+  Scene scene;
+  scene.source_path = ctx.file;
+  scene.name =
+      m.Has("name") ? m.Need("name").String() : fs::path(ctx.file).stem().string();
+  if (auto u = m.Get("units")) ParseUnits(*u);
+  if (auto room = m.Get("room")) scene.room = ParseRoom(*room);
+  scene.rails = ParseRails(m.Need("rails"));
+  scene.camera = ParseCamera(m.Need("camera"));
+  if (auto b = m.Get("bounds")) scene.bounds = ParseBounds(*b);
+  scene.roi = ParseRoi(m.Need("roi"));
+  if (auto r = m.Get("requirements")) scene.requirements = ParseRequirements(*r);
+  return scene;
+}
+
+}  // namespace
+
+Scene ParseScene(const std::string& yaml_text, const std::string& name_for_messages,
+                 const std::string& base_dir) {
+  const Context ctx{name_for_messages, base_dir.empty() ? "." : base_dir};
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(ctx.file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
+                     "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(ctx.file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
+                     "cannot read YAML: " + e.msg);
+  }
+  return ParseRoot(ctx, root);
+}
+
+Scene LoadScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  if (!in || fs::is_directory(path, ec))
+    throw InputError(path, 0, "", "cannot open the scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "", "cannot read the scene file");
+  fs::path dir = fs::path(path).parent_path();
+  return ParseScene(text.str(), path, dir.empty() ? "." : dir.string());
+}
+
+}  // namespace vantage::geometry
