@@ -1,1 +1,9 @@
-# Tests of benchmarks/ are added here.
+# Google Benchmark targets (run by scripts/bench.sh). One executable per module.
+function(vantage_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  vantage_set_warnings(${name})
+endfunction()
+
+vantage_bench(vantage_bench_coverage SOURCES coverage_bench.cpp LIBS vantage::coverage)
