@@ -1,8 +1,46 @@
-#include <CLI/CLI.hpp>
+// `vantage <verb> ...`: registers the verbs, parses, runs the chosen one and turns
+// errors into exit codes (see verbs.hpp).
+
+#include <exception>
+#include <iostream>
+#include <utility>
+#include <vector>
+
+#include "vantage/geometry/error.hpp"
+#include "verbs.hpp"
+
+#ifndef VANTAGE_VERSION
+#define VANTAGE_VERSION "unknown"
+#endif
 
 int main(int argc, char** argv) {
+  using namespace vantage::cli;
   CLI::App app{"vantage: plan depth-camera layouts and run the fused tracker"};
+  app.set_version_flag("--version", std::string("vantage ") + VANTAGE_VERSION);
   app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
-  return 0;
+
+  // Each verb is one file; add new ones here.
+  std::vector<Verb> verbs;
+  verbs.push_back(AddValidateVerb(app));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every usage error is bad input.
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  for (const Verb& verb : verbs) {
+    if (!verb.command->parsed()) continue;
+    try {
+      return verb.run();
+    } catch (const vantage::geometry::InputError& e) {
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "vantage: internal error: " << e.what() << "\n";
+      return kExitInternal;
+    }
+  }
+  std::cerr << "vantage: internal error: no verb ran\n";
+  return kExitInternal;
 }
