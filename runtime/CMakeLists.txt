@@ -1,3 +1,33 @@
-# Not built yet: an interface target keeps the layering visible.
-add_library(vantage_runtime INTERFACE)
-add_library(vantage::runtime ALIAS vantage_runtime)
+if(NOT VANTAGE_EXPERIMENTAL)
+  # In progress (see VANTAGE_EXPERIMENTAL in the top-level CMakeLists.txt).
+  add_library(vantage_runtime INTERFACE)
+  add_library(vantage::runtime ALIAS vantage_runtime)
+  return()
+endif()
+vantage_module(runtime SOURCES
+  src/assignment.cpp
+  src/controller.cpp
+  src/crazyflie_model.cpp
+  src/depth_camera_sim.cpp
+  src/dynamic_scene.cpp
+  src/follow_me.cpp
+  src/fusion.cpp
+  src/goal.cpp
+  src/kalman_filter.cpp
+  src/kalman_fuser.cpp
+  src/kinect_noise.cpp
+  src/paper_fuser.cpp
+  src/person_detector.cpp
+  src/person_script.cpp
+  src/quadrotor_detector.cpp
+  src/safety.cpp
+  src/stabiliser.cpp
+  src/types.cpp
+)
+target_link_libraries(vantage_runtime PUBLIC vantage::geometry PRIVATE yaml-cpp)
+# Simulated depth cameras (Embree ray casting, TBB rows): implementation details.
+target_link_libraries(vantage_runtime PRIVATE embree TBB::tbb)
+# Closed-loop simulation, metrics and plots (`vantage simulate`).
+target_sources(vantage_runtime PRIVATE src/simulation.cpp src/metrics.cpp src/plots.cpp)
+target_link_libraries(vantage_runtime PUBLIC vantage::layout
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::CAIRO)

@@ -1,1 +1,38 @@
-# Tests of runtime/ are added here.
+if(NOT VANTAGE_EXPERIMENTAL)
+  return()  # in progress, see VANTAGE_EXPERIMENTAL
+endif()
+vantage_test(runtime_tests
+  SOURCES
+    assignment_test.cpp
+    controller_test.cpp
+    crazyflie_model_test.cpp
+    follow_me_test.cpp
+    fusion_test.cpp
+    goal_test.cpp
+    kalman_filter_test.cpp
+    kalman_fuser_test.cpp
+    paper_fuser_test.cpp
+    person_script_test.cpp
+    safety_test.cpp
+    stabiliser_test.cpp
+    types_test.cpp
+  LIBS vantage::runtime)
+
+# Closed-loop simulation and its metrics (separate executable: the closed-loop
+# runs take a few seconds).
+vantage_test(runtime_simulation_tests
+  SOURCES
+    metrics_test.cpp
+    simulation_test.cpp
+  LIBS vantage::runtime)
+
+# Simulated depth cameras and the per-camera detectors (separate executable:
+# rendering makes these tests slower than the rest of runtime_tests).
+vantage_test(runtime_sensor_tests
+  SOURCES
+    depth_camera_sim_test.cpp
+    dynamic_scene_test.cpp
+    kinect_noise_test.cpp
+    person_detector_test.cpp
+    quadrotor_detector_test.cpp
+  LIBS vantage::runtime)

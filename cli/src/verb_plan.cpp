@@ -1,0 +1,306 @@
+// `vantage plan SCENE -o LAYOUT`: fewest cameras covering the region of interest
+// (or the face elements), with a proven lower bound; writes the layout file
+// atomically and prints a summary (text or JSON). Exit 0 when every required
+// element is covered, 1 when the plan is incomplete (uncoverable elements, or
+// stopped before any complete layout existed), 2 on bad input.
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "progress.hpp"
+#include "signals.hpp"
+#include "vantage/coverage/engine.hpp"
+#include "vantage/geometry/error.hpp"
+#include "vantage/geometry/scene_io.hpp"
+#include "vantage/geometry/units.hpp"
+#include "vantage/layout/layout_io.hpp"
+#include "vantage/layout/paper_pso.hpp"
+#include "vantage/layout/set_cover_planner.hpp"
+#include "verbs.hpp"
+
+namespace vantage::cli {
+namespace {
+
+using geometry::DegToRad;
+
+struct PlanArgs {
+  std::string scene_path;
+  std::string output;
+  std::string method = "setcover";
+  uint64_t seed = 1;
+  double time_limit_s = 0.0;  // 0 = none
+  double s_step_m = 0.1;
+  double pitch_step_deg = 5.0;
+  double yaw_step_deg = 5.0;
+  bool face = false;
+  double face_step_deg = 0.0;  // 0 = the scene's
+  std::string face_test = "3d";
+  int k = 0;
+  std::string log_path;
+  bool json = false;
+  bool no_refine = false;
+  bool no_bound = false;
+  double ilp_time_limit_s = 60.0;
+  double bound_time_limit_s = 30.0;
+  int threads = 0;
+  bool progress = false;     // force the progress line even when not a terminal
+  bool no_progress = false;
+};
+
+std::string Format(const char* fmt, auto... args) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20)
+          out += Format("\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        else
+          out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// The statement the continuous bound allows; empty when there is none.
+std::string BoundStatement(const layout::PlanSummary& s, bool face) {
+  if (s.continuous_lower_bound <= 0) return {};
+  return Format(
+      "no layout with fewer than %d cameras exists for this scene (on these %s, this "
+      "camera model, rails and bounds)",
+      s.continuous_lower_bound, face ? "face elements" : "ROI points");
+}
+
+void PrintText(const layout::PlanSummary& s, const PlanArgs& a, bool face) {
+  std::cout << "method        " << s.method << (face ? " (face coverage)" : "") << "\n";
+  std::cout << "status        " << layout::ToString(s.status) << "\n";
+  std::cout << "cameras       " << s.cameras << "\n";
+  if (s.lower_bound > 0) {
+    std::cout << "lower bound   " << s.lower_bound << " (candidate grid)";
+    if (s.optimal_for_grid) std::cout << ": the count is optimal for this candidate grid";
+    std::cout << "\n";
+    std::cout << "gap           " << (s.cameras - s.lower_bound) << "\n";
+  } else {
+    std::cout << "lower bound   none\n";
+  }
+  if (s.continuous_lower_bound > 0) {
+    std::cout << "cont. bound   " << s.continuous_lower_bound << " (any state on the rails)\n";
+    std::cout << "cont. gap     " << (s.cameras - s.continuous_lower_bound) << "\n";
+  }
+  std::cout << "elements      " << s.elements << (face ? " face elements" : " points") << "\n";
+  std::cout << "uncovered     " << s.uncovered << " (exact re-check)\n";
+  if (s.uncoverable > 0)
+    std::cout << "uncoverable   " << s.uncoverable << " (no candidate can cover them)\n";
+  std::cout << "sum n         " << s.sum_n << "\n";
+  if (!face) std::cout << Format("min margin    %.4f m\n", s.min_margin_m);
+  std::cout << Format("seconds       %.2f\n", s.seconds);
+  std::cout << "layout        " << a.output << "\n";
+  for (const std::string& note : s.notes) std::cout << "note          " << note << "\n";
+  if (std::string b = BoundStatement(s, face); !b.empty()) std::cout << b << "\n";
+}
+
+void PrintJson(const layout::PlanSummary& s, const PlanArgs& a, bool face) {
+  std::string out = "{\n";
+  out += "  \"method\": " + JsonString(s.method) + ",\n";
+  out += "  \"mode\": " + JsonString(face ? "face" : "points") + ",\n";
+  out += "  \"status\": " + JsonString(layout::ToString(s.status)) + ",\n";
+  out += Format("  \"cameras\": %d,\n", s.cameras);
+  out += Format("  \"lower_bound\": %d,\n", s.lower_bound);
+  out += Format("  \"continuous_lower_bound\": %d,\n", s.continuous_lower_bound);
+  out += Format("  \"gap\": %d,\n", s.lower_bound > 0 ? s.cameras - s.lower_bound : -1);
+  out += std::string("  \"optimal_for_grid\": ") + (s.optimal_for_grid ? "true" : "false") +
+         ",\n";
+  out += Format("  \"elements\": %zu,\n", s.elements);
+  out += Format("  \"uncovered\": %zu,\n", s.uncovered);
+  out += Format("  \"uncoverable\": %zu,\n", s.uncoverable);
+  out += Format("  \"sum_n\": %llu,\n", static_cast<unsigned long long>(s.sum_n));
+  out += Format("  \"min_margin_m\": %.6f,\n", s.min_margin_m);
+  out += Format("  \"seconds\": %.3f,\n", s.seconds);
+  out += Format("  \"seed\": %llu,\n", static_cast<unsigned long long>(a.seed));
+  out += "  \"layout\": " + JsonString(a.output) + ",\n";
+  out += "  \"bound_statement\": " + JsonString(BoundStatement(s, face)) + ",\n";
+  out += "  \"notes\": [";
+  for (size_t i = 0; i < s.notes.size(); ++i)
+    out += (i ? ", " : "") + JsonString(s.notes[i]);
+  out += "]\n}\n";
+  std::cout << out;
+}
+
+// Appends progress events as JSON lines.
+class ProgressLog {
+ public:
+  explicit ProgressLog(const std::string& path) {
+    if (path.empty()) return;
+    file_.open(path, std::ios::out | std::ios::trunc);
+    if (!file_) throw geometry::InputError(path, 0, "--log", "cannot open the log file");
+  }
+  void Write(const layout::Progress& p) {
+    if (!file_.is_open()) return;
+    file_ << "{\"phase\": " << JsonString(p.phase) << ", \"cameras\": " << p.cameras
+          << ", \"uncovered\": " << p.uncovered << ", \"lower_bound\": " << p.lower_bound
+          << ", \"fraction\": " << p.fraction << ", \"elapsed_s\": " << p.elapsed_s
+          << "}\n";
+  }
+
+ private:
+  std::ofstream file_;
+};
+
+int RunPlan(const PlanArgs& a) {
+  if (a.method != "setcover" && a.method != "paper")
+    throw geometry::InputError("", 0, "--method",
+                               "unknown method (got " + a.method +
+                                   ", expected setcover or paper)");
+  if (a.face_test != "3d" && a.face_test != "horizontal")
+    throw geometry::InputError("", 0, "--face-test",
+                               "unknown test (got " + a.face_test +
+                                   ", expected 3d or horizontal)");
+  if (a.method == "paper" && a.face)
+    throw geometry::InputError("", 0, "--face", "face mode is only for --method setcover");
+  if (a.time_limit_s < 0.0 || !std::isfinite(a.time_limit_s))
+    throw geometry::InputError("", 0, "--time-limit", "must be >= 0 seconds");
+
+  const geometry::Scene scene = geometry::LoadScene(a.scene_path);
+  const bool face = a.face || scene.requirements.face.enabled;
+  coverage::CoverageOptions co;
+  co.threads = a.threads;
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene, co);
+
+  std::unique_ptr<layout::StopToken> stop =
+      a.time_limit_s > 0.0
+          ? std::make_unique<layout::StopToken>(
+                std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(a.time_limit_s)))
+          : std::make_unique<layout::StopToken>();
+  ScopedStopOnSigint sigint(stop.get());
+  ProgressLine line(!a.no_progress && (a.progress || ProgressLine::StderrIsTerminal()));
+  ProgressLog log(a.method == "setcover" ? a.log_path : std::string());
+  const layout::ProgressSink sink = [&](const layout::Progress& p) {
+    line.Update(p);
+    log.Write(p);
+  };
+
+  layout::PlanSummary summary;
+  if (a.method == "paper") {
+    layout::PaperOptions po;
+    po.seed = a.seed;
+    po.threads = a.threads;
+    po.log_path = a.log_path;
+    if (std::string e = po.validate(); !e.empty())
+      throw geometry::InputError("", 0, "paper options", e);
+    summary = layout::PlanPaper(scene, engine, po, *stop, sink);
+  } else {
+    layout::SetCoverPlanOptions o;
+    o.grid.s_step_m = a.s_step_m;
+    o.grid.pitch_step_rad = DegToRad(a.pitch_step_deg);
+    o.grid.yaw_step_rad = DegToRad(a.yaw_step_deg);
+    if (a.face) o.face = true;
+    o.face_direction_step_rad = DegToRad(a.face_step_deg);
+    o.face_test = a.face_test == "horizontal" ? coverage::FaceFovTest::kHorizontal
+                                              : coverage::FaceFovTest::kFov3d;
+    o.k = a.k;
+    o.seed = a.seed;
+    o.ilp_time_limit_s = a.ilp_time_limit_s;
+    o.bound_time_limit_s = a.bound_time_limit_s;
+    o.continuous_bound = !a.no_bound;
+    o.refine = !a.no_refine;
+    o.threads = a.threads;
+    if (std::string e = o.validate(); !e.empty())
+      throw geometry::InputError("", 0, "plan options", e);
+    summary = layout::PlanSetCover(scene, engine, o, *stop, sink);
+  }
+  line.Finish();
+
+  // Only a layout that has cameras is written (a stop before the first complete
+  // cover leaves the old file alone).
+  if (summary.layout.cameras.empty() && summary.elements > 0 &&
+      summary.uncoverable < summary.elements) {
+    std::cerr << "vantage plan: no layout found (" << layout::ToString(summary.status)
+              << "); nothing written\n";
+    if (a.json)
+      PrintJson(summary, a, face);
+    else
+      PrintText(summary, a, face);
+    return kExitNotMet;
+  }
+  layout::SaveLayout(summary.layout, a.output);
+  if (a.json)
+    PrintJson(summary, a, face);
+  else
+    PrintText(summary, a, face);
+  return summary.uncovered == 0 && summary.uncoverable == 0 ? kExitOk : kExitNotMet;
+}
+
+}  // namespace
+
+Verb AddPlanVerb(CLI::App& app) {
+  auto a = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan",
+      "Fewest cameras covering the region of interest (or the face elements), with a "
+      "proven lower bound; writes the layout file (exit 0 full coverage, 1 incomplete, 2 "
+      "bad input)");
+  cmd->add_option("SCENE", a->scene_path, "scene file (YAML)")->required();
+  cmd->add_option("-o,--output", a->output, "layout file to write (JSON)")->required();
+  cmd->add_option("--method", a->method,
+                  "setcover (candidate grid + exact ILP + bounds, default) or paper (the "
+                  "paper's incremental PSO)");
+  cmd->add_option("--seed", a->seed, "seed of every stochastic step (default 1)");
+  cmd->add_option("--time-limit", a->time_limit_s,
+                  "stop after S seconds and keep the best complete layout (0 = none)");
+  cmd->add_option("--s-step", a->s_step_m, "candidate grid step along the rails, m (0.1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--pitch-step", a->pitch_step_deg, "candidate pitch step, deg (5)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--yaw-step", a->yaw_step_deg, "candidate yaw step, deg (5)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--face", a->face,
+                "face coverage: every (point, direction) pair (paper eqs. 6-8)");
+  cmd->add_option("--face-step", a->face_step_deg,
+                  "face direction step, deg (default: the scene's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--face-test", a->face_test,
+                  "3d (face inside the 3-D FOV, default) or horizontal (the paper's test)");
+  cmd->add_option("--k", a->k, "required coverage (default: the scene's requirements.k)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--log", a->log_path, "write progress events as JSON lines to FILE")
+      ->type_name("FILE");
+  cmd->add_flag("--json", a->json, "print the summary as JSON");
+  cmd->add_flag("--no-refine", a->no_refine, "skip the continuous refinement");
+  cmd->add_flag("--no-bound", a->no_bound, "skip the continuous lower bound");
+  cmd->add_option("--ilp-time-limit", a->ilp_time_limit_s,
+                  "budget of the grid ILP, s (60)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--bound-time-limit", a->bound_time_limit_s,
+                  "budget of the continuous bound's ILP, s (30)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--progress", a->progress, "show the progress line even when not a terminal");
+  cmd->add_flag("--no-progress", a->no_progress, "never show the progress line");
+  return {cmd, [a] { return RunPlan(*a); }};
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,170 @@
+// `vantage simulate SCENE LAYOUT [--path FILE] [--duration S] [--seed N] ...`:
+// the closed loop of paper 001 (scripted person, simulated depth cameras,
+// detection, fusion, goal, control of a simulated Crazyflie) faster than real
+// time; writes metrics.json, log.csv and trajectory plots to --output and prints
+// a summary. Exit 0 when it ran (metrics are not judged), 2 on bad input.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "signals.hpp"
+#include "vantage/geometry/error.hpp"
+#include "vantage/geometry/scene_io.hpp"
+#include "vantage/layout/layout_io.hpp"
+#include "vantage/runtime/simulation.hpp"
+#include "verbs.hpp"
+
+namespace vantage::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string scene_path;
+  std::string layout_path;
+  std::string path_file;
+  std::string output = "simulation";
+  std::string fusion = "kalman";
+  std::string resolution = "320x240";
+  double duration_s = 0.0;
+  uint64_t seed = 1;
+  double camera_rate_hz = 30.0;
+  double control_rate_hz = 30.0;
+  double stand_s = 10.0;
+  double goal_filter_hz = 30.0;
+  bool no_noise = false;
+  bool no_plots = false;
+  bool json = false;
+  bool progress = false;
+  bool no_progress = false;
+};
+
+void ParseResolution(const std::string& text, int* w, int* h) {
+  int a = 0, b = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 ||
+      (x != 'x' && x != 'X'))
+    throw geometry::InputError("simulate", 0, "--resolution",
+                               "expected WIDTHxHEIGHT (got " + text + ")");
+  *w = a;
+  *h = b;
+}
+
+int RunSimulate(const SimulateArgs& a) {
+  runtime::SimulationOptions o;
+  const std::optional<runtime::FusionMode> mode = runtime::ParseFusionMode(a.fusion);
+  if (!mode)
+    throw geometry::InputError("simulate", 0, "--fusion",
+                               "expected paper or kalman (got " + a.fusion + ")");
+  o.fusion.mode = *mode;
+  ParseResolution(a.resolution, &o.image_width, &o.image_height);
+  o.duration_s = a.duration_s;
+  o.seed = a.seed;
+  o.camera_rate_hz = a.camera_rate_hz;
+  o.control_rate_hz = a.control_rate_hz;
+  o.stand_s = a.stand_s;
+  o.low_pass_reference_hz = a.goal_filter_hz;
+  o.path_file = a.path_file;
+  o.noise = !a.no_noise;
+  o.plots = !a.no_plots;
+  o.output_dir = a.output;
+  if (const std::string e = o.validate(); !e.empty())
+    throw geometry::InputError("simulate", 0, "options", e);
+
+  const geometry::Scene scene = geometry::LoadScene(a.scene_path);
+  const layout::Layout layout = layout::LoadLayout(a.layout_path, &scene);
+  if (layout.cameras.empty())
+    throw geometry::InputError(a.layout_path, 0, "cameras", "the layout has no camera");
+
+  const bool show = !a.no_progress && (a.progress || isatty(2));
+  const auto start = std::chrono::steady_clock::now();
+  runtime::SimulationProgress progress;
+  if (show) {
+    progress = [start](double t, double total) {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "\r[simulate] t %6.1f / %.1f s | %.2fx real time   ", t, total,
+                   wall > 0 ? t / wall : 0.0);
+      std::fflush(stderr);
+    };
+  }
+  layout::StopToken stop;
+  runtime::SimulationSummary s;
+  {
+    ScopedStopOnSigint sigint(&stop);
+    s = runtime::RunSimulation(scene, layout, o, &stop, progress);
+  }
+  if (show) std::fprintf(stderr, "\r%70s\r", "");
+
+  const runtime::SimulationTiming& tm = s.timing;
+  if (a.json) {
+    std::cout << runtime::MetricsToJson(s.metrics);
+  } else {
+    std::printf("scene             %s\nlayout            %s (%d cameras)\n",
+                a.scene_path.c_str(), a.layout_path.c_str(), s.num_cameras);
+    std::printf(
+        "path              %s\nfusion            %s, seed %llu, %dx%d @ %.0f Hz%s\n",
+        s.path_description.c_str(), a.fusion.c_str(),
+        static_cast<unsigned long long>(a.seed), o.image_width, o.image_height,
+        o.camera_rate_hz, o.noise ? "" : ", no noise");
+    std::cout << runtime::FormatMetricsText(s.metrics);
+    std::printf(
+        "speed             %.2fx real time (%.1f s simulated in %.1f s wall); %.2fx per "
+        "CPU second (%.1f s CPU)\n"
+        "cost per frame    render %.2f ms, detect %.2f ms | per tick fuse %.3f ms, "
+        "control %.3f ms\n"
+        "pipeline          %.2f ms per camera period (detect x %d + fuse + control)\n",
+        tm.realtime_factor, s.simulated_s, tm.wall_s, tm.cpu_realtime_factor, tm.cpu_s,
+        tm.render_ms_per_frame, tm.detect_ms_per_frame, tm.fuse_ms_per_tick,
+        tm.control_ms_per_tick, tm.pipeline_ms_per_period, s.num_cameras);
+    if (s.stopped) std::printf("stopped early     (interrupted)\n");
+    for (const std::string& f : s.files) std::printf("wrote             %s\n", f.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Verb AddSimulateVerb(CLI::App& app) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Closed-loop simulation of the person tracker and quadrotor on a layout: metrics, "
+      "CSV log and trajectory plots (exit 0 when it ran, 2 on bad input)");
+  cmd->add_option("SCENE", a->scene_path, "scene file (YAML)")->required();
+  cmd->add_option("LAYOUT", a->layout_path, "layout file (JSON)")->required();
+  cmd->add_option(
+         "--path", a->path_file,
+         "person script (YAML, docs/runtime.md); default: the paper's experiment "
+         "path on the ROI")
+      ->type_name("FILE");
+  cmd->add_option("--duration", a->duration_s,
+                  "simulated seconds (default: the path's duration + 2 s)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", a->seed, "seed of camera phases, depth noise, IMU drift (1)");
+  cmd->add_option("--fusion", a->fusion, "paper or kalman (default kalman)");
+  cmd->add_option(
+      "-o,--output", a->output,
+      "output folder for metrics.json, log.csv, plots (default ./simulation)");
+  cmd->add_option("--resolution", a->resolution, "rendered depth image size (320x240)");
+  cmd->add_option("--camera-rate", a->camera_rate_hz, "camera frame rate, Hz (30)");
+  cmd->add_option("--control-rate", a->control_rate_hz, "fusion/control rate, Hz (30)");
+  cmd->add_option("--stand", a->stand_s, "stand time of the paper path, s (10)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--goal-filter-hz", a->goal_filter_hz,
+                  "rate at which eq. 9's w = 0.98 applies, Hz (30: time constant 1.7 s)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-noise", a->no_noise,
+                "ideal depth and IMU (no Kinect noise, no drift)");
+  cmd->add_flag("--no-plots", a->no_plots, "skip the SVG/PNG plots");
+  cmd->add_flag("--json", a->json, "print the metrics as JSON");
+  cmd->add_flag("--progress", a->progress, "show progress even when not a terminal");
+  cmd->add_flag("--no-progress", a->no_progress, "never show progress");
+  return {cmd, [a] { return RunSimulate(*a); }};
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,462 @@
+#include "vantage/layout/layout_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <initializer_list>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "json_lines.hpp"
+#include "vantage/geometry/error.hpp"
+#include "vantage/geometry/units.hpp"
+
+namespace vantage::layout {
+namespace {
+
+using geometry::DegToRad;
+using geometry::InputError;
+using geometry::RadToDeg;
+using nlohmann::json;
+
+constexpr const char* kFormatName = "vantage-layout";
+constexpr int kOldestVersion = 1;
+
+// A short rendering of a JSON value for "(got X)".
+std::string Got(const json& v) {
+  std::string text = v.dump();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  std::string type = v.is_number() ? "number" : v.type_name();
+  const bool vowel = type == "object" || type == "array";
+  return text + ", " + (vowel ? "an " : "a ") + type;
+}
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+std::string FormatVector(const Eigen::Vector3d& v) {
+  return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]";
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// Reads typed values out of a parsed document, throwing InputError with the
+// value's JSON path and line.
+class Reader {
+ public:
+  Reader(const std::string& file, const detail::JsonLineIndex& lines)
+      : file_(file), lines_(lines) {}
+
+  [[noreturn]] void Fail(const std::string& path, const std::string& problem) const {
+    throw InputError(file_, lines_.LineOf(path), path, problem);
+  }
+
+  void RequireObject(const json& v, const std::string& path) const {
+    if (!v.is_object()) Fail(path, "expected an object (got " + Got(v) + ")");
+  }
+
+  void AllowedKeys(const json& obj, const std::string& path,
+                   std::initializer_list<const char*> allowed) const {
+    for (const auto& [key, value] : obj.items()) {
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string list, closest;
+      size_t best = 3;  // suggest only near misses (<= 2 edits)
+      for (const char* a : allowed) {
+        list += (list.empty() ? "" : ", ") + std::string(a);
+        if (const size_t d = EditDistance(key, a); d < best) best = d, closest = a;
+      }
+      Fail(detail::Member(path, key),
+           "unknown key (" + (closest.empty() ? "" : "did you mean " + closest + "? ") +
+               "expected one of: " + list + ")");
+    }
+  }
+
+  const json& Required(const json& obj, const std::string& path, const char* key) const {
+    const auto it = obj.find(key);
+    if (it == obj.end()) Fail(detail::Member(path, key), "missing required field");
+    return *it;
+  }
+
+  const json* Optional(const json& obj, const char* key) const {
+    const auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+  }
+
+  double Number(const json& v, const std::string& path) const {
+    if (!v.is_number()) Fail(path, "expected a number (got " + Got(v) + ")");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) Fail(path, "not a finite number (got " + Got(v) + ")");
+    return d;
+  }
+
+  int64_t Integer(const json& v, const std::string& path, int64_t min) const {
+    if (!v.is_number_integer()) Fail(path, "expected an integer (got " + Got(v) + ")");
+    if (v.is_number_unsigned() &&
+        v.get<uint64_t>() > static_cast<uint64_t>(std::numeric_limits<int64_t>::max()))
+      Fail(path, "integer too large (got " + Got(v) + ")");
+    const int64_t i = v.get<int64_t>();
+    if (i < min)
+      Fail(path, "must be >= " + std::to_string(min) + " (got " + Got(v) + ")");
+    return i;
+  }
+
+  std::string String(const json& v, const std::string& path) const {
+    if (!v.is_string()) Fail(path, "expected a string (got " + Got(v) + ")");
+    return v.get<std::string>();
+  }
+
+  Eigen::Vector3d Vector3(const json& v, const std::string& path) const {
+    if (!v.is_array() || v.size() != 3)
+      Fail(path, "expected [x, y, z] in metres (got " + Got(v) + ")");
+    Eigen::Vector3d out;
+    for (int i = 0; i < 3; ++i) out[i] = Number(v[i], detail::Element(path, i));
+    return out;
+  }
+
+ private:
+  const std::string& file_;
+  const detail::JsonLineIndex& lines_;
+};
+
+using FailFn = std::function<void(const std::string& path, const std::string& problem)>;
+
+std::string CameraPath(size_t i) { return detail::Element("cameras", i); }
+
+// The scene checks shared by FromJson (with lines) and ValidateAgainstScene.
+void CheckAgainstScene(const Layout& layout, const geometry::Scene& scene,
+                       const FailFn& fail) {
+  for (size_t i = 0; i < layout.cameras.size(); ++i) {
+    const PlacedCamera& camera = layout.cameras[i];
+    if (!camera.rail) continue;
+    const std::string path = CameraPath(i);
+    const geometry::Rail* rail = scene.FindRail(camera.rail->rail_id);
+    if (rail == nullptr) {
+      std::string ids;
+      for (const auto& r : scene.rails) ids += (ids.empty() ? "" : ", ") + r.id();
+      fail(path + ".rail.id", "no such rail in the scene (got \"" + camera.rail->rail_id +
+                                  "\", scene has: " + (ids.empty() ? "no rails" : ids) +
+                                  ")");
+      return;
+    }
+    const geometry::RailState& state = camera.rail->state;
+    const double slack = kRailPositionTolerance_m;
+    if (!rail->closed() && (state.s < -slack || state.s > rail->length() + slack)) {
+      fail(path + ".rail.s", "beyond the rail's ends (got " + Num(state.s) +
+                                 ", expected 0 to " + Num(rail->length()) + " m)");
+      return;
+    }
+    const geometry::Pose expected = rail->WorldTCamera(state);
+    const double offset = (camera.position - expected.translation()).norm();
+    if (offset > kRailPositionTolerance_m) {
+      fail(path + ".position", "does not match the rail state: " + Num(offset * 1e3) +
+                                   " mm away (got " + FormatVector(camera.position) +
+                                   ", rail state gives " +
+                                   FormatVector(expected.translation()) + ")");
+      return;
+    }
+    const Eigen::AngleAxisd diff(expected.linear().transpose() *
+                                 geometry::RotationFromYpr(camera.orientation));
+    if (std::abs(diff.angle()) > kRailAngleTolerance_rad) {
+      const geometry::YawPitchRoll want = rail->Orientation(state);
+      fail(path + ".yaw_deg", "orientation does not match the rail state: " +
+                                  Num(RadToDeg(std::abs(diff.angle()))) +
+                                  " deg apart (got yaw " +
+                                  Num(RadToDeg(camera.orientation.yaw)) + ", pitch " +
+                                  Num(RadToDeg(camera.orientation.pitch)) + ", roll " +
+                                  Num(RadToDeg(camera.orientation.roll)) +
+                                  "; rail state gives yaw " + Num(RadToDeg(want.yaw)) +
+                                  ", pitch " + Num(RadToDeg(want.pitch)) + ", roll 0)");
+      return;
+    }
+  }
+}
+
+PlacedCamera ReadCamera(const Reader& r, const json& v, const std::string& path) {
+  r.RequireObject(v, path);
+  r.AllowedKeys(v, path, {"id", "position", "yaw_deg", "pitch_deg", "roll_deg", "rail"});
+  PlacedCamera camera;
+  camera.id = r.String(r.Required(v, path, "id"), path + ".id");
+  if (camera.id.empty()) r.Fail(path + ".id", "empty camera id");
+  camera.position = r.Vector3(r.Required(v, path, "position"), path + ".position");
+  camera.orientation.yaw =
+      DegToRad(r.Number(r.Required(v, path, "yaw_deg"), path + ".yaw_deg"));
+  const double pitch_deg =
+      r.Number(r.Required(v, path, "pitch_deg"), path + ".pitch_deg");
+  if (std::abs(pitch_deg) > 90.0)
+    r.Fail(path + ".pitch_deg",
+           "must be within [-90, 90] degrees (got " + Num(pitch_deg) + ")");
+  camera.orientation.pitch = DegToRad(pitch_deg);
+  if (const json* roll = r.Optional(v, "roll_deg"))
+    camera.orientation.roll = DegToRad(r.Number(*roll, path + ".roll_deg"));
+  if (const json* rail = r.Optional(v, "rail")) {
+    const std::string rp = path + ".rail";
+    r.RequireObject(*rail, rp);
+    r.AllowedKeys(*rail, rp, {"id", "s", "pitch_deg", "yaw_offset_deg"});
+    RailPlacement placement;
+    placement.rail_id = r.String(r.Required(*rail, rp, "id"), rp + ".id");
+    if (placement.rail_id.empty()) r.Fail(rp + ".id", "empty rail id");
+    placement.state.s = r.Number(r.Required(*rail, rp, "s"), rp + ".s");
+    placement.state.pitch =
+        DegToRad(r.Number(r.Required(*rail, rp, "pitch_deg"), rp + ".pitch_deg"));
+    placement.state.yaw_offset = DegToRad(
+        r.Number(r.Required(*rail, rp, "yaw_offset_deg"), rp + ".yaw_offset_deg"));
+    camera.rail = placement;
+  }
+  return camera;
+}
+
+LayoutMetadata ReadMetadata(const Reader& r, const json& v, const std::string& path) {
+  r.RequireObject(v, path);
+  r.AllowedKeys(
+      v, path,
+      {"method", "seed", "lower_bound", "created_by", "created_at", "notes", "stats"});
+  LayoutMetadata m;
+  if (const json* x = r.Optional(v, "method")) m.method = r.String(*x, path + ".method");
+  if (const json* x = r.Optional(v, "seed")) {
+    if (!x->is_number_unsigned())
+      r.Fail(path + ".seed", "expected an integer >= 0 (got " + Got(*x) + ")");
+    m.seed = x->get<uint64_t>();
+  }
+  if (const json* x = r.Optional(v, "lower_bound")) {
+    const int64_t lb = r.Integer(*x, path + ".lower_bound", 0);
+    if (lb > std::numeric_limits<int>::max())
+      r.Fail(path + ".lower_bound", "too large (got " + Got(*x) + ")");
+    m.lower_bound = static_cast<int>(lb);
+  }
+  if (const json* x = r.Optional(v, "created_by"))
+    m.created_by = r.String(*x, path + ".created_by");
+  if (const json* x = r.Optional(v, "created_at"))
+    m.created_at = r.String(*x, path + ".created_at");
+  if (const json* x = r.Optional(v, "notes")) m.notes = r.String(*x, path + ".notes");
+  if (const json* x = r.Optional(v, "stats")) {
+    r.RequireObject(*x, path + ".stats");
+    for (const auto& [key, value] : x->items())
+      m.stats[key] = r.Number(value, path + ".stats." + key);
+  }
+  return m;
+}
+
+// nlohmann's parse errors read "[json.exception.parse_error.101] parse error at
+// line 3, column 5: syntax error while parsing ..."; keep the line and the text.
+[[noreturn]] void ThrowSyntaxError(const std::string& file, const std::string& text,
+                                   const json::exception& e) {
+  static const std::regex kWhere(R"(at line (\d+), column (\d+): (.*)$)");
+  const std::string what = e.what();
+  std::smatch m;
+  if (std::regex_search(what, m, kWhere))
+    throw InputError(file, std::stoi(m[1].str()), "JSON",
+                     m[3].str() + " (column " + m[2].str() + ")");
+  // Number overflow (out_of_range.406: "number overflow parsing '1e999'") has no
+  // position: find the literal in the text.
+  static const std::regex kOverflow(R"(number overflow parsing '([^']*)')");
+  if (std::regex_search(what, m, kOverflow)) {
+    const size_t at = text.find(m[1].str());
+    throw InputError(file, at == std::string::npos ? 0 : detail::LineOfByte(text, at),
+                     "JSON", "number out of range (got " + m[1].str() + ")");
+  }
+  const size_t close = what.find("] ");
+  throw InputError(file, 0, "JSON",
+                   close == std::string::npos ? what : what.substr(close + 2));
+}
+
+// nlohmann puts every array element on its own line; a position reads better as
+// [x, y, z] on one line. Only arrays of plain numbers are joined.
+std::string JoinNumberArrays(const std::string& text) {
+  static const std::regex kArray(R"(\[\s+([-+0-9.eE]+(,\s+[-+0-9.eE]+)*)\s+\])");
+  static const std::regex kSeparator(R"(,\s+)");
+  std::string out;
+  auto last = text.cbegin();
+  for (std::sregex_iterator it(text.begin(), text.end(), kArray), end; it != end; ++it) {
+    out.append(last, text.cbegin() + it->position(0));
+    // Piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "[" + string.
+    out.append("[")
+        .append(std::regex_replace((*it)[1].str(), kSeparator, ", "))
+        .append("]");
+    last = text.cbegin() + it->position(0) + it->length(0);
+  }
+  out.append(last, text.cend());
+  return out;
+}
+
+}  // namespace
+
+Layout FromJson(const std::string& text, const std::string& name,
+                const geometry::Scene* scene) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    ThrowSyntaxError(name, text, e);
+  }
+  const detail::JsonLineIndex lines(text);
+  const Reader r(name, lines);
+  if (const auto& dup = lines.first_duplicate())
+    throw InputError(name, dup->line, dup->path, "duplicate key");
+  if (!doc.is_object())
+    r.Fail("", "expected a JSON object with \"version\" and \"cameras\" (got " +
+                   Got(doc) + ")");
+
+  // The version first: a newer file gets "unsupported version", not "unknown key".
+  Layout layout;
+  const int64_t version = r.Integer(r.Required(doc, "", "version"), "version",
+                                    std::numeric_limits<int64_t>::min());
+  if (version < kOldestVersion || version > Layout::kCurrentVersion)
+    r.Fail("version",
+           "unsupported layout version (got " + std::to_string(version) +
+               (kOldestVersion == Layout::kCurrentVersion
+                    ? "; this build reads version " + std::to_string(kOldestVersion)
+                    : "; this build reads versions " + std::to_string(kOldestVersion) +
+                          " to " + std::to_string(Layout::kCurrentVersion)) +
+               ")");
+  layout.version = static_cast<int>(version);
+  if (const json* format = r.Optional(doc, "format")) {
+    if (r.String(*format, "format") != kFormatName)
+      r.Fail("format", std::string("not a layout file (got ") + Got(*format) +
+                           ", expected \"" + kFormatName + "\")");
+  }
+  r.AllowedKeys(doc, "", {"format", "version", "scene", "metadata", "cameras"});
+  if (const json* s = r.Optional(doc, "scene")) layout.scene = r.String(*s, "scene");
+  if (const json* m = r.Optional(doc, "metadata"))
+    layout.metadata = ReadMetadata(r, *m, "metadata");
+
+  const json& cameras = r.Required(doc, "", "cameras");
+  if (!cameras.is_array())
+    r.Fail("cameras", "expected an array of cameras (got " + Got(cameras) + ")");
+  std::unordered_map<std::string, size_t> first_use;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const std::string path = CameraPath(i);
+    PlacedCamera camera = ReadCamera(r, cameras[i], path);
+    const auto [it, fresh] = first_use.emplace(camera.id, i);
+    if (!fresh)
+      r.Fail(path + ".id", "duplicate camera id (got \"" + camera.id +
+                               "\", also used by " + CameraPath(it->second) + ")");
+    layout.cameras.push_back(std::move(camera));
+  }
+
+  if (scene != nullptr)
+    CheckAgainstScene(layout, *scene,
+                      [&](const std::string& path, const std::string& problem) {
+                        r.Fail(path, problem);
+                      });
+  return layout;
+}
+
+Layout LoadLayout(const std::string& path, const geometry::Scene* scene) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, 0, "", "is a folder, not a layout file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open the layout file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "", "cannot read the layout file");
+  return FromJson(text.str(), path, scene);
+}
+
+std::string ValidateLayout(const Layout& layout) {
+  if (layout.version < kOldestVersion || layout.version > Layout::kCurrentVersion)
+    return "unsupported version " + std::to_string(layout.version);
+  std::unordered_map<std::string, size_t> first_use;
+  for (size_t i = 0; i < layout.cameras.size(); ++i) {
+    const PlacedCamera& c = layout.cameras[i];
+    const std::string path = CameraPath(i);
+    if (c.id.empty()) return path + ": empty id";
+    if (!first_use.emplace(c.id, i).second) return path + ": duplicate id " + c.id;
+    if (!c.position.allFinite()) return path + ": position not finite";
+    if (!std::isfinite(c.orientation.yaw) || !std::isfinite(c.orientation.pitch) ||
+        !std::isfinite(c.orientation.roll))
+      return path + ": orientation not finite";
+    if (std::abs(c.orientation.pitch) > geometry::kPi / 2 + 1e-12)
+      return path + ": pitch beyond +-90 deg";
+    if (c.rail) {
+      if (c.rail->rail_id.empty()) return path + ": empty rail id";
+      const auto& s = c.rail->state;
+      if (!std::isfinite(s.s) || !std::isfinite(s.pitch) || !std::isfinite(s.yaw_offset))
+        return path + ": rail state not finite";
+    }
+  }
+  for (const auto& [key, value] : layout.metadata.stats)
+    if (!std::isfinite(value)) return "metadata.stats." + key + ": not finite";
+  return {};
+}
+
+std::string ToJson(const Layout& layout) {
+  if (const std::string problem = ValidateLayout(layout); !problem.empty())
+    throw std::invalid_argument("ToJson: invalid layout: " + problem);
+  using ojson = nlohmann::ordered_json;
+  ojson doc;
+  doc["format"] = kFormatName;
+  doc["version"] = Layout::kCurrentVersion;
+  doc["scene"] = layout.scene;
+  const LayoutMetadata& m = layout.metadata;
+  ojson meta = ojson::object();
+  if (!m.method.empty()) meta["method"] = m.method;
+  if (m.seed) meta["seed"] = *m.seed;
+  if (m.lower_bound) meta["lower_bound"] = *m.lower_bound;
+  if (!m.created_by.empty()) meta["created_by"] = m.created_by;
+  if (!m.created_at.empty()) meta["created_at"] = m.created_at;
+  if (!m.notes.empty()) meta["notes"] = m.notes;
+  if (!m.stats.empty()) {
+    ojson stats = ojson::object();
+    for (const auto& [key, value] : m.stats) stats[key] = value;
+    meta["stats"] = stats;
+  }
+  if (!meta.empty()) doc["metadata"] = meta;
+  ojson cameras = ojson::array();
+  for (const PlacedCamera& c : layout.cameras) {
+    ojson cam;
+    cam["id"] = c.id;
+    cam["position"] = {c.position.x(), c.position.y(), c.position.z()};
+    cam["yaw_deg"] = RadToDeg(c.orientation.yaw);
+    cam["pitch_deg"] = RadToDeg(c.orientation.pitch);
+    cam["roll_deg"] = RadToDeg(c.orientation.roll);
+    if (c.rail) {
+      cam["rail"] = {{"id", c.rail->rail_id},
+                     {"s", c.rail->state.s},
+                     {"pitch_deg", RadToDeg(c.rail->state.pitch)},
+                     {"yaw_offset_deg", RadToDeg(c.rail->state.yaw_offset)}};
+    }
+    cameras.push_back(std::move(cam));
+  }
+  doc["cameras"] = std::move(cameras);
+  return JoinNumberArrays(doc.dump(2)) + "\n";
+}
+
+void SaveLayout(const Layout& layout, const std::string& path) {
+  detail::WriteFileAtomically(path, ToJson(layout));
+}
+
+void ValidateAgainstScene(const Layout& layout, const geometry::Scene& scene,
+                          const std::string& file_for_messages) {
+  CheckAgainstScene(layout, scene,
+                    [&](const std::string& path, const std::string& problem) {
+                      throw InputError(file_for_messages, 0, path, problem);
+                    });
+}
+
+}  // namespace vantage::layout

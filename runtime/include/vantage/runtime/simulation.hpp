@@ -1,0 +1,157 @@
+#pragma once
+// The closed loop of paper 001 in simulation (`vantage simulate`), faster than
+// real time: a scripted person and a simulated Crazyflie in the scene's room,
+// watched by the layout's depth cameras.
+//
+// Time line. Events are processed in time order:
+//  - warm-up, t in [-warmup_frames / camera_rate, 0): every camera delivers
+//    exactly `warmup_frames` frames of the empty room (no person, no quadrotor),
+//    from which the detectors build their minimum-depth backgrounds (paper: the
+//    background is recorded before anything moves in);
+//  - at t = 0 the person appears at the start of its script and the quadrotor
+//    hovers level at `quad_start` (default: the ROI's floor centre at 1.0 m,
+//    yaw 0): the simulation starts from hover, not from the floor (a quadrotor
+//    on the floor is inside the detector's depth threshold and invisible);
+//  - each camera renders at its own times phase_i + k / rate (phases seeded,
+//    uniform in one frame period: unsynchronised), its detectors turn the frame
+//    into Detections that wait for the next control tick;
+//  - control ticks at `control_rate_hz`: all pending detections -> Fuser ->
+//    person track -> GoalPlanner -> GoalThreshold -> GoalLowPass -> Safety ->
+//    Controller on the fused quadrotor track and the IMU yaw -> the model's
+//    command (zero-order hold);
+//  - the model is integrated up to every event time in steps <= 1 / physics rate.
+// Until the quadrotor's first confirmed track (at most `startup_grace_s`) the
+// craft holds level hover thrust open loop and the safety filter is not started
+// (its lost-quadrotor timer would otherwise run during detector start-up).
+//
+// Deterministic: same scene, layout, options (seed) => same log and metrics.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vantage/geometry/scene.hpp"
+#include "vantage/layout/layout.hpp"
+#include "vantage/layout/planner.hpp"
+#include "vantage/runtime/controller.hpp"
+#include "vantage/runtime/crazyflie_model.hpp"
+#include "vantage/runtime/detectors.hpp"
+#include "vantage/runtime/fusion.hpp"
+#include "vantage/runtime/goal.hpp"
+#include "vantage/runtime/metrics.hpp"
+#include "vantage/runtime/person_script.hpp"
+#include "vantage/runtime/safety.hpp"
+
+namespace vantage::runtime {
+
+struct SimulationOptions {
+  double duration_s = 0.0;  // simulated time after warm-up; 0 = script duration + 2 s
+  uint64_t seed = 1;        // camera phases, depth noise, IMU drift
+  FusionOptions fusion;     // mode default kalman (`--fusion paper|kalman`)
+  double camera_rate_hz = 30.0;  // Kinect v1: 30 Hz; (0, 30]
+  int image_width = 320;         // rendered resolution (Kinect: 640 x 480)
+  int image_height = 240;
+  double control_rate_hz = 30.0;    // fusion + goal + control ticks
+  double physics_rate_hz = 1000.0;  // >= 500 (CrazyflieModel)
+  int warmup_frames = 30;           // background frames per camera (1 s at 30 Hz)
+  // Person: a YAML script (person_script.hpp), or, when empty, the paper's
+  // experiment path (PaperExperimentScript) on the ROI's floor rectangle with
+  // `stand_s` per stand.
+  std::string path_file;
+  double stand_s = 10.0;
+  std::optional<PersonScriptSpec> script;  // overrides path_file (tests)
+  bool noise = true;  // Kinect depth noise and IMU yaw drift; false: ideal sensors
+  double imu_yaw_drift_rate = 5e-4;  // rad/s when noise (gyro bias, paper: visible drift)
+  double imu_yaw_random_walk = 2e-3;          // rad/sqrt(s) when noise
+  std::optional<Eigen::Vector3d> quad_start;  // default: ROI floor centre at 1.0 m
+  double quad_start_yaw = 0.0;                // rad
+  double startup_grace_s = 1.0;  // open-loop hover at most this long before a fix
+  // Front/back of the facing: a depth silhouette cannot tell them apart, so the
+  // person detectors take a sign prior (PersonDetector::SetYawHint). The loop
+  // gives, in this order: the fused track's walking direction while it moves
+  // faster than `walking_hint_speed_mps` (people walk forwards), else the fused
+  // track's yaw (continuity), and at t = 0 the script's start facing when
+  // `known_start_facing` (OpenNI likewise needs the user to pose facing a
+  // camera before it tracks; false: no prior, each camera assumes it sees the
+  // front).
+  bool known_start_facing = true;
+  double walking_hint_speed_mps = 0.4;
+  // Cameras count as detecting an object when their latest frame (no older than
+  // 1.5 frame periods) has a detection of its kind within this of the truth.
+  double detection_match_m = 0.5;
+  GoalPlannerOptions goal;
+  GoalThresholdOptions threshold;
+  // Eq. 9's weight w (paper: 0.98) applies per step at `low_pass_reference_hz`;
+  // it is converted to control_rate_hz (same time constant). The paper does not
+  // give its loop rate: 30 Hz (one step per Kinect frame) gives a time constant
+  // of 1 / (30 (1 - w)) = 1.7 s, 100 Hz 0.5 s.
+  GoalLowPassOptions low_pass;
+  double low_pass_reference_hz = 30.0;
+  ControllerOptions controller;
+  SafetyOptions safety;
+  CrazyflieOptions quadrotor;  // physics_rate_hz, seed and IMU drift set from above
+  PersonDetectorOptions person_detector;        // warmup_frames set from above
+  QuadrotorDetectorOptions quadrotor_detector;  // warmup_frames set from above
+  MetricsOptions metrics;
+  // Output folder for metrics.json (deterministic), timing.json (wall clock),
+  // log.csv, trajectory-top.{svg,png}, timeseries.{svg,png}; created if
+  // missing; every file written atomically; empty = write nothing.
+  std::string output_dir;
+  bool plots = true;  // write the four plot files (when output_dir is set)
+
+  std::string validate() const;
+};
+
+// Wall-clock cost (not deterministic; not part of the metrics).
+struct SimulationTiming {
+  double wall_s = 0.0;
+  double realtime_factor = 0.0;  // simulated seconds per wall second (after warm-up)
+  // Process CPU time (all threads) of the whole run and simulated seconds per CPU
+  // second: the speed on one dedicated core, robust to a shared machine's load.
+  double cpu_s = 0.0;
+  double cpu_realtime_factor = 0.0;
+  int64_t frames = 0;  // camera frames after warm-up
+  int64_t ticks = 0;
+  double render_ms_per_frame = 0.0;  // Embree + Kinect noise
+  double detect_ms_per_frame = 0.0;  // person + quadrotor detectors, one camera frame
+  double fuse_ms_per_tick = 0.0;
+  double control_ms_per_tick = 0.0;  // goal chain + safety + controller
+  double physics_ms_per_tick = 0.0;
+  // Detection of one frame from each camera + one fusion + control tick: the
+  // tracker's cost per camera period.
+  double pipeline_ms_per_period = 0.0;
+};
+
+struct SimulationSummary {
+  SimulationMetrics metrics;
+  std::vector<LogRow> log;
+  SimulationTiming timing;
+  bool stopped = false;      // the stop token ended the run early
+  double simulated_s = 0.0;  // after warm-up
+  int num_cameras = 0;
+  std::string path_description;    // "paper experiment (stand 10 s)" or the file
+  std::vector<std::string> files;  // written, in order
+};
+
+// Progress: simulated time and the total (s); called from the calling thread,
+// about every 0.5 s of simulated time.
+using SimulationProgress = std::function<void(double t_s, double total_s)>;
+
+// Runs the closed loop. Throws geometry::InputError for a bad path file,
+// std::invalid_argument when options.validate() fails or the layout has no
+// camera, std::runtime_error when an output file cannot be written. `stop`
+// (optional) ends the run early with the metrics so far.
+SimulationSummary RunSimulation(const geometry::Scene& scene,
+                                const layout::Layout& layout,
+                                const SimulationOptions& options,
+                                const layout::StopToken* stop = nullptr,
+                                const SimulationProgress& progress = {});
+
+// The plot frame of a scene and layout (ROI rectangle, rails, cameras).
+PlotContext MakePlotContext(const geometry::Scene& scene, const layout::Layout& layout,
+                            const std::string& title);
+
+}  // namespace vantage::runtime

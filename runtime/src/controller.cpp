@@ -1,0 +1,104 @@
+#include "vantage/runtime/controller.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <sstream>
+
+#include "vantage/geometry/units.hpp"
+
+namespace vantage::runtime {
+
+using geometry::WrapAngle;
+
+std::string ControllerOptions::validate() const {
+  std::ostringstream err;
+  auto non_negative = [&](const char* name, double v) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+      err << name << " must be >= 0 (got " << v << "); ";
+  };
+  non_negative("xy_kp", xy_kp);
+  non_negative("xy_kd", xy_kd);
+  non_negative("z_kp", z_kp);
+  non_negative("z_ki", z_ki);
+  non_negative("z_kd", z_kd);
+  non_negative("yaw_kp", yaw_kp);
+  non_negative("yaw_kd", yaw_kd);
+  non_negative("base_thrust_n", base_thrust_n);
+  non_negative("z_integral_limit_n", z_integral_limit_n);
+  non_negative("z_integral_band_m", z_integral_band_m);
+  if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * geometry::kPi))
+    err << "max_tilt_rad must be in (0, pi/2) (got " << max_tilt_rad << "); ";
+  if (!(max_yaw_rate > 0.0))
+    err << "max_yaw_rate must be > 0 (got " << max_yaw_rate << "); ";
+  non_negative("min_thrust_n", min_thrust_n);
+  if (!(max_thrust_n > min_thrust_n))
+    err << "max_thrust_n must be > min_thrust_n (got " << max_thrust_n << "); ";
+  non_negative("derivative_time_constant_s", derivative_time_constant_s);
+  std::string s = err.str();
+  if (s.size() >= 2) s.resize(s.size() - 2);
+  return s;
+}
+
+Controller::Controller(const ControllerOptions& options) : options_(options) {
+  assert(options_.validate().empty());
+}
+
+void Controller::Reset() {
+  last_t_.reset();
+  derivative_.setZero();
+  z_integral_ = 0.0;
+}
+
+AttitudeCommand Controller::Update(const FlatPose& goal, const FlatPose& measured,
+                                   double t) {
+  const Eigen::Vector3d e_world = goal.position_world - measured.position_world;
+  const double e_yaw = WrapAngle(goal.yaw - measured.yaw);
+  // The differentiated signal: the error, or minus the measurement.
+  Eigen::Vector4d signal;
+  if (options_.derivative_on_measurement)
+    signal << -measured.position_world, -measured.yaw;
+  else
+    signal << e_world, e_yaw;
+
+  const double dt = last_t_ ? t - *last_t_ : 0.0;
+  if (last_t_ && dt > 0.0) {
+    Eigen::Vector4d diff = signal - last_signal_;
+    diff(3) = WrapAngle(diff(3));
+    const Eigen::Vector4d raw = diff / dt;
+    const double tau = options_.derivative_time_constant_s;
+    const double a = tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0;
+    derivative_ += a * (raw - derivative_);
+    // Integral with clamping anti-windup.
+    if (options_.z_ki > 0.0 && std::abs(e_world.z()) < options_.z_integral_band_m) {
+      const double limit = options_.z_integral_limit_n / options_.z_ki;
+      z_integral_ = std::clamp(z_integral_ + e_world.z() * dt, -limit, limit);
+    }
+  }
+  if (!last_t_ || dt > 0.0) {
+    last_t_ = t;
+    last_signal_ = signal;
+  }
+
+  // Rotate x, y error and its rate into the quadrotor's heading frame.
+  const double c = std::cos(measured.yaw), s = std::sin(measured.yaw);
+  const double ex = c * e_world.x() + s * e_world.y();
+  const double ey = -s * e_world.x() + c * e_world.y();
+  const double dex = c * derivative_.x() + s * derivative_.y();
+  const double dey = -s * derivative_.x() + c * derivative_.y();
+
+  AttitudeCommand cmd;
+  const double tilt = options_.max_tilt_rad;
+  // Positive pitch (nose down) accelerates along +x; positive roll along -y.
+  cmd.pitch = std::clamp(options_.xy_kp * ex + options_.xy_kd * dex, -tilt, tilt);
+  cmd.roll = std::clamp(-(options_.xy_kp * ey + options_.xy_kd * dey), -tilt, tilt);
+  cmd.yaw_rate = std::clamp(options_.yaw_kp * e_yaw + options_.yaw_kd * derivative_(3),
+                            -options_.max_yaw_rate, options_.max_yaw_rate);
+  cmd.thrust_n =
+      std::clamp(options_.base_thrust_n + options_.z_kp * e_world.z() +
+                     options_.z_ki * z_integral_ + options_.z_kd * derivative_.z(),
+                 options_.min_thrust_n, options_.max_thrust_n);
+  return cmd;
+}
+
+}  // namespace vantage::runtime

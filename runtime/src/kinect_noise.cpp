@@ -1,0 +1,118 @@
+// Kinect v1-like depth noise (see KinectNoiseOptions in depth_camera_sim.hpp).
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "vantage/runtime/depth_camera_sim.hpp"
+
+namespace vantage::runtime {
+
+std::string KinectNoiseOptions::validate() const {
+  std::ostringstream os;
+  if (!(focal_px > 0.0))
+    os << "focal_px must be > 0 (got " << focal_px << ")";
+  else if (!(baseline_m > 0.0))
+    os << "baseline_m must be > 0 (got " << baseline_m << ")";
+  else if (!(disparity_step_px >= 0.0))
+    os << "disparity_step_px must be >= 0 (got " << disparity_step_px << ")";
+  else if (!(disparity_sigma_px >= 0.0))
+    os << "disparity_sigma_px must be >= 0 (got " << disparity_sigma_px << ")";
+  else if (!(sigma0_m >= 0.0))
+    os << "sigma0_m must be >= 0 (got " << sigma0_m << ")";
+  else if (!(max_incidence_rad > 0.0 && max_incidence_rad <= 0.5 * std::numbers::pi))
+    os << "max_incidence_rad must be in (0, pi/2] (got " << max_incidence_rad << ")";
+  else if (!(edge_jump_m > 0.0 && edge_jump_relative >= 0.0))
+    os << "edge_jump_m must be > 0 and edge_jump_relative >= 0";
+  else if (edge_radius_px < 0 || edge_radius_px > 5)
+    os << "edge_radius_px must be in [0, 5] (got " << edge_radius_px << ")";
+  else if (!(near_edge_drop_probability >= 0.0 && near_edge_drop_probability <= 1.0))
+    os << "near_edge_drop_probability must be in [0, 1]";
+  else if (!(random_drop_probability >= 0.0 && random_drop_probability <= 1.0))
+    os << "random_drop_probability must be in [0, 1]";
+  return os.str();
+}
+
+double KinectNoiseOptions::AxialSigma(double z) const {
+  return sigma0_m + disparity_sigma_px / (focal_px * baseline_m) * z * z;
+}
+
+double KinectNoiseOptions::QuantisationStep(double z) const {
+  return disparity_step_px / (focal_px * baseline_m) * z * z;
+}
+
+DepthImage ApplyKinectNoise(const RenderedView& ideal, const KinectNoiseOptions& noise,
+                            double min_depth_m, double max_depth_m, uint64_t frame_key) {
+  const int w = ideal.depth.width, h = ideal.depth.height;
+  DepthImage out(w, h, 0.0f);
+  const std::vector<float>& z = ideal.depth.depth;
+  const auto in_range = [&](double d) { return d >= min_depth_m && d <= max_depth_m; };
+  if (!noise.enabled) {
+    for (size_t i = 0; i < z.size(); ++i)
+      if (z[i] > 0.0f && in_range(z[i])) out.depth[i] = z[i];
+    return out;
+  }
+  const uint64_t key = detail::MixKey(noise.seed, frame_key);
+  const double fb = noise.focal_px * noise.baseline_m;
+  const float min_cos = static_cast<float>(std::cos(noise.max_incidence_rad));
+  const int r = noise.edge_radius_px;
+  const bool have_cos = ideal.cos_incidence.size() == z.size();
+
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+        for (int v = rows.begin(); v != rows.end(); ++v) {
+          for (int u = 0; u < w; ++u) {
+            const size_t i = static_cast<size_t>(v) * w + u;
+            const double zi = z[i];
+            if (zi <= 0.0) continue;                                     // no surface
+            if (have_cos && ideal.cos_incidence[i] < min_cos) continue;  // grazing
+            // Four independent uniforms per pixel from the counter-based hash.
+            const uint64_t h0 = detail::MixKey(key, i);
+            const uint64_t h1 = detail::SplitMix64(h0), h2 = detail::SplitMix64(h1),
+                           h3 = detail::SplitMix64(h2);
+            if (noise.random_drop_probability > 0.0 &&
+                detail::UnitFromHash(h3) < noise.random_drop_probability)
+              continue;
+            // Depth edges in the ideal image: a neighbour nearer by more than the jump
+            // shadows this pixel; a farther one (or none) puts it on an object's rim.
+            const double jump = noise.edge_jump_m + noise.edge_jump_relative * zi;
+            bool far_side = false, near_side = false;
+            for (int dv = -r; dv <= r && !far_side; ++dv) {
+              for (int du = -r; du <= r; ++du) {
+                const int uu = u + du, vv = v + dv;
+                if ((du == 0 && dv == 0) || uu < 0 || vv < 0 || uu >= w || vv >= h)
+                  continue;
+                const double zj = z[static_cast<size_t>(vv) * w + uu];
+                if (zj > 0.0 && zi - zj > jump) {
+                  far_side = true;
+                  break;
+                }
+                if (zj <= 0.0 || zj - zi > jump) near_side = true;
+              }
+            }
+            if (far_side) continue;
+            if (near_side && detail::UnitFromHash(h2) < noise.near_edge_drop_probability)
+              continue;
+            // Axial Gaussian noise, then rounding of the disparity d = f b / z.
+            const double g = std::sqrt(-2.0 * std::log(detail::UnitFromHash(h0))) *
+                             std::cos(2.0 * std::numbers::pi * detail::UnitFromHash(h1));
+            double zn = zi + noise.AxialSigma(zi) * g;
+            if (zn <= 0.0) continue;
+            if (noise.disparity_step_px > 0.0) {
+              const double dq =
+                  std::round(fb / zn / noise.disparity_step_px) * noise.disparity_step_px;
+              if (dq <= 0.0) continue;
+              zn = fb / dq;
+            }
+            if (in_range(zn)) out.depth[i] = static_cast<float>(zn);
+          }
+        }
+      });
+  return out;
+}
+
+}  // namespace vantage::runtime

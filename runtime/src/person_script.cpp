@@ -1,0 +1,447 @@
+#include "vantage/runtime/person_script.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "vantage/geometry/error.hpp"
+
+namespace vantage::runtime {
+
+using geometry::DegToRad;
+using geometry::kPi;
+using geometry::WrapAngle;
+
+namespace {
+std::string Trim(std::ostringstream& err) {
+  std::string s = err.str();
+  if (s.size() >= 2) s.resize(s.size() - 2);
+  return s;
+}
+}  // namespace
+
+std::string BodyDimensions::validate() const {
+  std::ostringstream err;
+  auto positive = [&](const char* name, double v) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      err << name << " must be > 0 (got " << v << "); ";
+  };
+  positive("height_m", height_m);
+  positive("head_radius_m", head_radius_m);
+  positive("shoulder_height_m", shoulder_height_m);
+  positive("shoulder_width_m", shoulder_width_m);
+  positive("hip_height_m", hip_height_m);
+  positive("hip_width_m", hip_width_m);
+  positive("arm_length_m", arm_length_m);
+  positive("torso_radius_m", torso_radius_m);
+  positive("limb_radius_m", limb_radius_m);
+  positive("step_length_m", step_length_m);
+  if (!(arm_swing_rad >= 0.0 && arm_swing_rad < 0.5 * kPi))
+    err << "arm_swing_rad must be in [0, pi/2) (got " << arm_swing_rad << "); ";
+  if (!(hip_height_m < shoulder_height_m &&
+        shoulder_height_m < height_m - 2.0 * head_radius_m))
+    err << "need hip_height_m < shoulder_height_m < height_m - 2 head_radius_m; ";
+  return Trim(err);
+}
+
+PersonAction PersonAction::WalkTo(const Eigen::Vector2d& xy, double speed_mps) {
+  PersonAction a;
+  a.type = Type::kWalkTo;
+  a.target_xy = xy;
+  a.speed_mps = speed_mps;
+  return a;
+}
+PersonAction PersonAction::TurnTo(double yaw) {
+  PersonAction a;
+  a.type = Type::kTurnTo;
+  a.yaw = yaw;
+  return a;
+}
+PersonAction PersonAction::Stand(double duration_s) {
+  PersonAction a;
+  a.type = Type::kStand;
+  a.duration_s = duration_s;
+  return a;
+}
+PersonAction PersonAction::RaiseHand(Side side, double hold_s) {
+  PersonAction a;
+  a.type = Type::kRaiseHand;
+  a.side = side;
+  a.duration_s = hold_s;
+  return a;
+}
+
+std::string PersonScriptSpec::validate() const {
+  std::ostringstream err;
+  if (!start_xy.allFinite()) err << "start_xy must be finite; ";
+  if (!std::isfinite(start_yaw)) err << "start_yaw must be finite; ";
+  if (!(walk_speed_mps > 0.0))
+    err << "walk_speed_mps must be > 0 (got " << walk_speed_mps << "); ";
+  if (!(turn_rate > 0.0)) err << "turn_rate must be > 0 (got " << turn_rate << "); ";
+  if (!(arm_raise_s > 0.0))
+    err << "arm_raise_s must be > 0 (got " << arm_raise_s << "); ";
+  const std::string body_err = body.validate();
+  if (!body_err.empty()) err << "body: " << body_err << "; ";
+  for (size_t i = 0; i < actions.size(); ++i) {
+    const PersonAction& a = actions[i];
+    if (a.type == PersonAction::Type::kWalkTo &&
+        (!a.target_xy.allFinite() || !(a.speed_mps >= 0.0)))
+      err << "actions[" << i << "]: walk_to needs a finite target and speed >= 0; ";
+    if (a.type == PersonAction::Type::kTurnTo && !std::isfinite(a.yaw))
+      err << "actions[" << i << "]: turn_to needs a finite yaw; ";
+    if ((a.type == PersonAction::Type::kStand ||
+         a.type == PersonAction::Type::kRaiseHand) &&
+        !(a.duration_s >= 0.0 && std::isfinite(a.duration_s)))
+      err << "actions[" << i << "]: duration must be >= 0 (got " << a.duration_s << "); ";
+  }
+  return Trim(err);
+}
+
+PersonScript::PersonScript(const PersonScriptSpec& spec) : spec_(spec) {
+  assert(spec_.validate().empty());
+  double t = 0.0, yaw = WrapAngle(spec_.start_yaw), walked = 0.0;
+  Eigen::Vector2d xy = spec_.start_xy;
+  auto push = [&](Kind kind, double duration) -> Segment& {
+    Segment s;
+    s.kind = kind;
+    s.t0 = t;
+    s.t1 = t + duration;
+    s.xy0 = s.xy1 = xy;
+    s.yaw0 = s.yaw1 = yaw;
+    s.distance0 = walked;
+    segments_.push_back(s);
+    t = s.t1;
+    return segments_.back();
+  };
+  auto turn_to = [&](double target) {
+    const double delta = WrapAngle(target - yaw);
+    if (std::abs(delta) < 1e-12) return;
+    Segment& s = push(Kind::kTurn, std::abs(delta) / spec_.turn_rate);
+    s.yaw1 = yaw + delta;
+    yaw = WrapAngle(target);
+  };
+  for (const PersonAction& a : spec_.actions) {
+    switch (a.type) {
+      case PersonAction::Type::kWalkTo: {
+        const Eigen::Vector2d d = a.target_xy - xy;
+        const double length = d.norm();
+        if (length < 1e-12) break;
+        turn_to(std::atan2(d.y(), d.x()));
+        const double speed = a.speed_mps > 0.0 ? a.speed_mps : spec_.walk_speed_mps;
+        Segment& s = push(Kind::kWalk, length / speed);
+        s.xy1 = a.target_xy;
+        xy = a.target_xy;
+        walked += length;
+        break;
+      }
+      case PersonAction::Type::kTurnTo:
+        turn_to(a.yaw);
+        break;
+      case PersonAction::Type::kStand:
+        if (a.duration_s > 0.0) push(Kind::kStand, a.duration_s);
+        break;
+      case PersonAction::Type::kRaiseHand: {
+        Segment& s = push(Kind::kRaise, 2.0 * spec_.arm_raise_s + a.duration_s);
+        s.side = a.side;
+        break;
+      }
+    }
+  }
+}
+
+double PersonScript::duration_s() const {
+  return segments_.empty() ? 0.0 : segments_.back().t1;
+}
+
+Skeleton PersonScript::Pose(const Eigen::Vector2d& xy, double yaw, double phase,
+                            double swing, double left_raise, double right_raise) const {
+  const BodyDimensions& b = spec_.body;
+  const Eigen::Vector3d base(xy.x(), xy.y(), 0.0);
+  const Eigen::Vector3d f(std::cos(yaw), std::sin(yaw), 0.0);
+  const Eigen::Vector3d l(-std::sin(yaw), std::cos(yaw), 0.0);
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  Skeleton s;
+  s[Joint::kHead] = base + (b.height_m - b.head_radius_m) * z;
+  s[Joint::kNeck] = base + (b.height_m - 2.0 * b.head_radius_m) * z;
+  s[Joint::kTorso] = base + 0.5 * (b.hip_height_m + b.shoulder_height_m) * z;
+  const Eigen::Vector3d shoulder_c = base + b.shoulder_height_m * z;
+  const Eigen::Vector3d hip_c = base + b.hip_height_m * z;
+  s[Joint::kLeftShoulder] = shoulder_c + 0.5 * b.shoulder_width_m * l;
+  s[Joint::kRightShoulder] = shoulder_c - 0.5 * b.shoulder_width_m * l;
+  s[Joint::kLeftHip] = hip_c + 0.5 * b.hip_width_m * l;
+  s[Joint::kRightHip] = hip_c - 0.5 * b.hip_width_m * l;
+
+  // Arms: raised sideways by angle theta (0 down, pi straight up), swung in the
+  // sagittal plane by beta; the two are orthogonal so the direction stays unit.
+  auto arm = [&](Joint shoulder, Joint elbow, Joint hand, double side, double theta,
+                 double beta) {
+    const Eigen::Vector3d dir =
+        std::sin(theta) * side * l +
+        std::cos(theta) * (std::sin(beta) * f - std::cos(beta) * z);
+    s[elbow] = s[shoulder] + 0.5 * b.arm_length_m * dir;
+    s[hand] = s[shoulder] + b.arm_length_m * dir;
+  };
+  const double beta = swing * b.arm_swing_rad * std::sin(phase);
+  arm(Joint::kLeftShoulder, Joint::kLeftElbow, Joint::kLeftHand, 1.0, left_raise, -beta);
+  arm(Joint::kRightShoulder, Joint::kRightElbow, Joint::kRightHand, -1.0, right_raise,
+      beta);
+
+  // Legs: feet swing forward/back by half a step, opposite to the same-side arm.
+  const double foot_height = 0.05;
+  auto leg = [&](Joint hip, Joint knee, Joint foot, double offset) {
+    const Eigen::Vector3d hip_floor(s[hip].x(), s[hip].y(), foot_height);
+    s[foot] = hip_floor + offset * f;
+    s[knee] = 0.5 * (s[hip] + s[foot]) + 0.03 * f;
+  };
+  const double o = swing * 0.5 * b.step_length_m * std::sin(phase);
+  leg(Joint::kLeftHip, Joint::kLeftKnee, Joint::kLeftFoot, o);
+  leg(Joint::kRightHip, Joint::kRightKnee, Joint::kRightFoot, -o);
+  return s;
+}
+
+PersonState PersonScript::StateAt(double t_in) const {
+  PersonState st;
+  const double t = std::clamp(t_in, 0.0, duration_s());
+  st.time_s = t;
+  Eigen::Vector2d xy = spec_.start_xy;
+  double yaw = spec_.start_yaw, walked = 0.0, swing = 0.0;
+  double raise[2] = {0.0, 0.0};  // left, right
+  if (!segments_.empty()) {
+    auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
+                               [](double v, const Segment& s) { return v < s.t0; });
+    const Segment& s = *(it == segments_.begin() ? it : std::prev(it));
+    const double span = s.t1 - s.t0;
+    const double u = span > 0.0 ? std::clamp((t - s.t0) / span, 0.0, 1.0) : 1.0;
+    xy = s.xy0 + u * (s.xy1 - s.xy0);
+    yaw = s.yaw0 + u * (s.yaw1 - s.yaw0);
+    walked = s.distance0;
+    if (s.kind == Kind::kWalk) {
+      const double length = (s.xy1 - s.xy0).norm();
+      walked += u * length;
+      swing = 1.0;
+      if (u < 1.0) st.speed_mps = length / span;
+    } else if (s.kind == Kind::kRaise) {
+      const double r = spec_.arm_raise_s;
+      const double tau = t - s.t0;
+      const double hold = span - 2.0 * r;
+      double theta = kPi;
+      if (tau < r)
+        theta = kPi * tau / r;
+      else if (tau > r + hold)
+        theta = kPi * std::max(0.0, 1.0 - (tau - r - hold) / r);
+      raise[s.side == Side::kLeft ? 0 : 1] = theta;
+    }
+  }
+  st.floor_xy = xy;
+  st.yaw = WrapAngle(yaw);
+  const double phase = kPi * walked / spec_.body.step_length_m;
+  st.skeleton = Pose(xy, st.yaw, phase, swing, raise[0], raise[1]);
+  st.head_world = st.skeleton[Joint::kHead];
+  return st;
+}
+
+std::vector<Capsule> PersonScript::BodyParts(const PersonState& st) const {
+  const BodyDimensions& b = spec_.body;
+  const Skeleton& s = st.skeleton;
+  const Eigen::Vector3d hip_c = 0.5 * (s[Joint::kLeftHip] + s[Joint::kRightHip]);
+  return {
+      {s[Joint::kHead], s[Joint::kHead], b.head_radius_m},
+      {hip_c, s[Joint::kNeck], b.torso_radius_m},
+      {s[Joint::kLeftShoulder], s[Joint::kLeftHand], b.limb_radius_m},
+      {s[Joint::kRightShoulder], s[Joint::kRightHand], b.limb_radius_m},
+      {s[Joint::kLeftHip], s[Joint::kLeftFoot], 1.4 * b.limb_radius_m},
+      {s[Joint::kRightHip], s[Joint::kRightFoot], 1.4 * b.limb_radius_m},
+  };
+}
+
+PersonScriptSpec PaperExperimentScript(const Eigen::Vector2d& lo,
+                                       const Eigen::Vector2d& hi, double stand_s) {
+  const Eigen::Vector2d c = 0.5 * (lo + hi);
+  const double m = 0.4;  // stand points this far inside the area's sides
+  PersonScriptSpec spec;
+  spec.start_xy = {lo.x() + m, c.y()};
+  spec.start_yaw = 0.0;
+  using A = PersonAction;
+  auto& a = spec.actions;
+  a.push_back(A::Stand(stand_s));  // also take-off and the first goal average
+  const struct {
+    Eigen::Vector2d xy;
+    double yaw;
+  } sides[] = {{{c.x(), lo.y() + m}, 0.5 * kPi},
+               {{hi.x() - m, c.y()}, kPi},
+               {{c.x(), hi.y() - m}, -0.5 * kPi}};
+  for (const auto& p : sides) {
+    a.push_back(A::WalkTo(p.xy));
+    a.push_back(A::TurnTo(p.yaw));
+    a.push_back(A::Stand(stand_s));
+  }
+  a.push_back(A::WalkTo(c));
+  for (double yaw : {0.5 * kPi, -kPi, 0.5 * kPi, 0.0, 0.5 * kPi}) {
+    a.push_back(A::TurnTo(yaw));
+    a.push_back(A::Stand(stand_s));
+  }
+  return spec;
+}
+
+namespace {
+
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
+                         const std::string& problem) const {
+    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
+    throw geometry::InputError(file_, line > 0 ? line : 0, field, problem);
+  }
+
+  double Number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) Fail(node, field, "expected a number");
+    double v = 0.0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(node, field, "expected a number (got " + node.Scalar() + ")");
+    }
+    if (!std::isfinite(v))
+      Fail(node, field, "must be finite (got " + node.Scalar() + ")");
+    return v;
+  }
+
+  double Positive(const YAML::Node& node, const std::string& field) const {
+    const double v = Number(node, field);
+    if (!(v > 0.0)) Fail(node, field, "must be > 0 (got " + node.Scalar() + ")");
+    return v;
+  }
+
+  double NonNegative(const YAML::Node& node, const std::string& field) const {
+    const double v = Number(node, field);
+    if (!(v >= 0.0)) Fail(node, field, "must be >= 0 (got " + node.Scalar() + ")");
+    return v;
+  }
+
+  void OnlyKeys(const YAML::Node& map, const std::string& field,
+                std::initializer_list<const char*> allowed) const {
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      if (std::find_if(allowed.begin(), allowed.end(),
+                       [&](const char* a) { return key == a; }) == allowed.end())
+        Fail(kv.first, field.empty() ? key : field + "." + key, "unknown key");
+    }
+  }
+
+  PersonScriptSpec Parse(const std::string& text) const {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      throw geometry::InputError(file_, e.mark.line + 1, "yaml", e.msg);
+    }
+    if (!root.IsMap())
+      throw geometry::InputError(file_, 1, "script", "expected a mapping");
+    OnlyKeys(
+        root, "",
+        {"start", "walk_speed_mps", "turn_rate_deg_s", "arm_raise_s", "body", "actions"});
+    PersonScriptSpec spec;
+    const YAML::Node start = root["start"];
+    if (!start) throw geometry::InputError(file_, 1, "start", "missing");
+    if (!start.IsMap()) Fail(start, "start", "expected {x, y, yaw_deg}");
+    OnlyKeys(start, "start", {"x", "y", "yaw_deg"});
+    if (!start["x"] || !start["y"]) Fail(start, "start", "needs x and y");
+    spec.start_xy = {Number(start["x"], "start.x"), Number(start["y"], "start.y")};
+    if (start["yaw_deg"])
+      spec.start_yaw = DegToRad(Number(start["yaw_deg"], "start.yaw_deg"));
+    if (root["walk_speed_mps"])
+      spec.walk_speed_mps = Positive(root["walk_speed_mps"], "walk_speed_mps");
+    if (root["turn_rate_deg_s"])
+      spec.turn_rate = DegToRad(Positive(root["turn_rate_deg_s"], "turn_rate_deg_s"));
+    if (root["arm_raise_s"])
+      spec.arm_raise_s = Positive(root["arm_raise_s"], "arm_raise_s");
+    if (const YAML::Node body = root["body"]) {
+      if (!body.IsMap()) Fail(body, "body", "expected a mapping");
+      OnlyKeys(body, "body", {"height_m"});
+      if (body["height_m"]) {
+        const double h = Positive(body["height_m"], "body.height_m");
+        const double scale = h / spec.body.height_m;
+        BodyDimensions& b = spec.body;
+        b.height_m = h;
+        b.head_radius_m *= scale;
+        b.shoulder_height_m *= scale;
+        b.hip_height_m *= scale;
+        b.arm_length_m *= scale;
+        b.step_length_m *= scale;
+      }
+    }
+    const YAML::Node actions = root["actions"];
+    if (actions) {
+      if (!actions.IsSequence()) Fail(actions, "actions", "expected a list");
+      for (size_t i = 0; i < actions.size(); ++i) {
+        const YAML::Node a = actions[i];
+        const std::string field = "actions[" + std::to_string(i) + "]";
+        if (!a.IsMap()) Fail(a, field, "expected a mapping");
+        OnlyKeys(
+            a, field,
+            {"walk_to", "speed_mps", "turn_to_deg", "stand_s", "raise_hand", "hold_s"});
+        const int kinds = (a["walk_to"] ? 1 : 0) + (a["turn_to_deg"] ? 1 : 0) +
+                          (a["stand_s"] ? 1 : 0) + (a["raise_hand"] ? 1 : 0);
+        if (kinds != 1)
+          Fail(a, field,
+               "needs exactly one of walk_to, turn_to_deg, stand_s, raise_hand");
+        if (a["speed_mps"] && !a["walk_to"])
+          Fail(a["speed_mps"], field + ".speed_mps", "only with walk_to");
+        if (a["hold_s"] && !a["raise_hand"])
+          Fail(a["hold_s"], field + ".hold_s", "only with raise_hand");
+        if (const YAML::Node w = a["walk_to"]) {
+          if (!w.IsSequence() || w.size() != 2)
+            Fail(w, field + ".walk_to", "expected [x, y]");
+          const double speed =
+              a["speed_mps"] ? Positive(a["speed_mps"], field + ".speed_mps") : 0.0;
+          spec.actions.push_back(PersonAction::WalkTo(
+              {Number(w[0], field + ".walk_to"), Number(w[1], field + ".walk_to")},
+              speed));
+        } else if (const YAML::Node y = a["turn_to_deg"]) {
+          spec.actions.push_back(
+              PersonAction::TurnTo(DegToRad(Number(y, field + ".turn_to_deg"))));
+        } else if (const YAML::Node s = a["stand_s"]) {
+          spec.actions.push_back(PersonAction::Stand(NonNegative(s, field + ".stand_s")));
+        } else {
+          const YAML::Node h = a["raise_hand"];
+          const std::string side = h.IsScalar() ? h.Scalar() : "";
+          if (side != "left" && side != "right")
+            Fail(h, field + ".raise_hand", "expected left or right (got " + side + ")");
+          const double hold =
+              a["hold_s"] ? NonNegative(a["hold_s"], field + ".hold_s") : 1.0;
+          spec.actions.push_back(
+              PersonAction::RaiseHand(side == "left" ? Side::kLeft : Side::kRight, hold));
+        }
+      }
+    }
+    const std::string problem = spec.validate();
+    if (!problem.empty()) throw geometry::InputError(file_, 0, "script", problem);
+    return spec;
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+PersonScriptSpec ParsePersonScript(const std::string& yaml_text,
+                                   const std::string& name_for_messages) {
+  return Parser(name_for_messages).Parse(yaml_text);
+}
+
+PersonScriptSpec LoadPersonScript(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw geometry::InputError(path, 0, "file", "cannot be read");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return ParsePersonScript(buffer.str(), path);
+}
+
+}  // namespace vantage::runtime

@@ -1,0 +1,575 @@
+#include "vantage/runtime/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <deque>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "vantage/geometry/units.hpp"
+#include "vantage/runtime/depth_camera_sim.hpp"
+#include "vantage/runtime/dynamic_scene.hpp"
+
+namespace vantage::runtime {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::duration d) {
+  return std::chrono::duration<double, std::milli>(d).count();
+}
+
+struct Bounds3 {
+  Eigen::Vector3d min =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d max =
+      -Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  void Add(const Eigen::Vector3d& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+  bool valid() const { return (min.array() <= max.array()).all(); }
+};
+
+// Bounds of the ROI shapes (boxes, polygons); falls back to the rails' xy at
+// heights 0.7-2.5 m when the ROI has no shape (e.g. an OctoMap ROI).
+Bounds3 RoiBounds(const geometry::Scene& scene) {
+  Bounds3 b;
+  for (const geometry::RoiBox& box : scene.roi.boxes) {
+    b.Add(box.min);
+    b.Add(box.max);
+  }
+  for (const geometry::RoiPolygon& poly : scene.roi.polygons)
+    for (const Eigen::Vector2d& xy : poly.xy) {
+      b.Add({xy.x(), xy.y(), poly.z_min});
+      b.Add({xy.x(), xy.y(), poly.z_max});
+    }
+  if (!b.valid()) {
+    for (const geometry::Rail& rail : scene.rails)
+      for (const Eigen::Vector3d& v : rail.vertices()) {
+        b.Add({v.x(), v.y(), 0.7});
+        b.Add({v.x(), v.y(), 2.5});
+      }
+  }
+  return b;
+}
+
+// The simulated room: the scene's solids plus a closed enclosure (floor at z = 0,
+// walls, ceiling) around the ROI, the rails and the room, 0.3 m clear of them, so
+// that every camera ray ends on a surface (the seed lab's room is empty).
+struct World {
+  geometry::Room room;
+  double ceiling_z = 3.0;
+  Bounds3 roi;
+};
+
+World MakeWorld(const geometry::Scene& scene) {
+  World w;
+  w.room = scene.room;
+  w.roi = RoiBounds(scene);
+  Bounds3 all = w.roi;
+  for (const geometry::Rail& rail : scene.rails)
+    for (const Eigen::Vector3d& v : rail.vertices()) all.Add(v);
+  const geometry::TriangleMesh mesh = scene.room.Triangulate();
+  for (const Eigen::Vector3f& v : mesh.vertices) all.Add(v.cast<double>());
+  const double clear = 0.3;
+  w.ceiling_z = std::max(all.max.z(), 2.0) + clear;
+  AddEnclosure(all.min.head<2>() - Eigen::Vector2d::Constant(clear),
+               all.max.head<2>() + Eigen::Vector2d::Constant(clear), 0.0, w.ceiling_z,
+               &w.room);
+  return w;
+}
+
+// The state the scene source renders: written by the loop before each frame.
+struct LiveState {
+  bool present = false;
+  geometry::Pose world_T_quad = geometry::Pose::Identity();
+};
+
+// Full-FOV test of the paper's Fig. 21 analysis.
+bool InFov(const geometry::Pose& world_T_camera, const geometry::FovLimits& fov,
+           const Eigen::Vector3d& p_world) {
+  const Eigen::Vector3d p = world_T_camera.inverse() * p_world;
+  return fov.Contains(p.x(), p.y(), p.z());
+}
+
+// The track the loop follows: keep the previous id while it lives, else the
+// most recently updated confirmed one (ties: lowest id).
+std::optional<Track> SelectTrack(const std::vector<Track>& tracks, ObjectKind kind,
+                                 std::optional<int> previous_id) {
+  const Track* best = nullptr;
+  for (const Track& t : tracks) {
+    if (t.kind != kind || t.state != TrackState::kConfirmed) continue;
+    if (previous_id && t.id == *previous_id) return t;
+    if (!best || t.last_update_s > best->last_update_s ||
+        (t.last_update_s == best->last_update_s && t.id < best->id))
+      best = &t;
+  }
+  if (!best) return std::nullopt;
+  return *best;
+}
+
+geometry::Pose PoseOf(const CrazyflieState& s) {
+  geometry::Pose p = geometry::Pose::Identity();
+  p.linear() = s.world_q_body.toRotationMatrix();
+  p.translation() = s.position_world;
+  return p;
+}
+
+std::string JoinPath(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / name).string();
+}
+
+}  // namespace
+
+std::string SimulationOptions::validate() const {
+  std::ostringstream err;
+  if (!(duration_s >= 0.0) || !std::isfinite(duration_s))
+    err << "duration_s must be >= 0 (got " << duration_s << "); ";
+  if (!(camera_rate_hz > 0.0 && camera_rate_hz <= 30.0))
+    err << "camera_rate_hz must be in (0, 30] (got " << camera_rate_hz << "); ";
+  if (image_width < 16 || image_height < 12 || image_width > 4096 || image_height > 4096)
+    err << "image size must be within 16x12..4096x4096 (got " << image_width << "x"
+        << image_height << "); ";
+  if (!(control_rate_hz >= 5.0 && control_rate_hz <= 500.0))
+    err << "control_rate_hz must be in [5, 500] (got " << control_rate_hz << "); ";
+  if (!(physics_rate_hz >= 500.0 && physics_rate_hz <= 20000.0))
+    err << "physics_rate_hz must be in [500, 20000] (got " << physics_rate_hz << "); ";
+  if (warmup_frames < 1)
+    err << "warmup_frames must be >= 1 (got " << warmup_frames << "); ";
+  if (!(stand_s > 0.0)) err << "stand_s must be > 0 (got " << stand_s << "); ";
+  if (!(imu_yaw_drift_rate >= 0.0) || !(imu_yaw_random_walk >= 0.0))
+    err << "IMU drift parameters must be >= 0; ";
+  if (!(startup_grace_s >= 0.0))
+    err << "startup_grace_s must be >= 0 (got " << startup_grace_s << "); ";
+  if (!(low_pass_reference_hz > 0.0 && low_pass_reference_hz <= 1000.0))
+    err << "low_pass_reference_hz must be in (0, 1000] (got " << low_pass_reference_hz
+        << "); ";
+  if (!(detection_match_m > 0.0))
+    err << "detection_match_m must be > 0 (got " << detection_match_m << "); ";
+  auto sub = [&](const char* name, const std::string& e) {
+    if (!e.empty()) err << name << ": " << e << "; ";
+  };
+  sub("fusion", fusion.validate());
+  sub("goal", goal.validate());
+  sub("threshold", threshold.validate());
+  sub("low_pass", low_pass.validate());
+  sub("controller", controller.validate());
+  sub("safety", safety.validate());
+  sub("metrics", metrics.validate());
+  if (script) sub("script", script->validate());
+  std::string s = err.str();
+  if (s.size() >= 2) s.resize(s.size() - 2);
+  return s;
+}
+
+PlotContext MakePlotContext(const geometry::Scene& scene, const layout::Layout& layout,
+                            const std::string& title) {
+  PlotContext c;
+  c.title = title;
+  const Bounds3 roi = RoiBounds(scene);
+  c.area_min = roi.min.head<2>();
+  c.area_max = roi.max.head<2>();
+  for (const geometry::Rail& rail : scene.rails) {
+    std::vector<Eigen::Vector2d> line;
+    for (const Eigen::Vector3d& v : rail.vertices()) line.push_back(v.head<2>());
+    c.rails.push_back(std::move(line));
+  }
+  for (const layout::PlacedCamera& cam : layout.cameras) {
+    PlotCamera p;
+    p.id = cam.id;
+    p.position_world = cam.position;
+    p.yaw = cam.orientation.yaw;
+    p.half_hfov = 0.5 * scene.camera.hfov_rad;
+    p.max_depth_m = scene.camera.max_depth_m;
+    c.cameras.push_back(p);
+  }
+  return c;
+}
+
+SimulationSummary RunSimulation(const geometry::Scene& scene,
+                                const layout::Layout& layout,
+                                const SimulationOptions& options,
+                                const layout::StopToken* stop,
+                                const SimulationProgress& progress) {
+  if (const std::string e = options.validate(); !e.empty())
+    throw std::invalid_argument("SimulationOptions: " + e);
+  if (layout.cameras.empty()) throw std::invalid_argument("the layout has no camera");
+  const auto wall_start = Clock::now();
+  const std::clock_t cpu_start = std::clock();
+  SimulationSummary summary;
+  summary.num_cameras = static_cast<int>(layout.cameras.size());
+
+  // ---- world, person, quadrotor ------------------------------------------------
+  const World world = MakeWorld(scene);
+  PersonScriptSpec spec;
+  if (options.script) {
+    spec = *options.script;
+    summary.path_description = "given script";
+  } else if (!options.path_file.empty()) {
+    spec = LoadPersonScript(options.path_file);
+    summary.path_description = options.path_file;
+  } else {
+    spec = PaperExperimentScript(world.roi.min.head<2>(), world.roi.max.head<2>(),
+                                 options.stand_s);
+    std::ostringstream d;
+    d << "paper experiment (stand " << options.stand_s << " s)";
+    summary.path_description = d.str();
+  }
+  const auto script = std::make_shared<const PersonScript>(spec);
+  const double duration =
+      options.duration_s > 0.0 ? options.duration_s : script->duration_s() + 2.0;
+
+  CrazyflieOptions quad_options = options.quadrotor;
+  quad_options.physics_rate_hz = options.physics_rate_hz;
+  quad_options.seed = detail::MixKey(options.seed, 0x51);
+  quad_options.imu_yaw_drift_rate = options.noise ? options.imu_yaw_drift_rate : 0.0;
+  quad_options.imu_yaw_random_walk = options.noise ? options.imu_yaw_random_walk : 0.0;
+  if (const std::string e = quad_options.validate(); !e.empty())
+    throw std::invalid_argument("SimulationOptions.quadrotor: " + e);
+  const Eigen::Vector3d start = options.quad_start.value_or(
+      Eigen::Vector3d(0.5 * (world.roi.min.x() + world.roi.max.x()),
+                      0.5 * (world.roi.min.y() + world.roi.max.y()), 1.0));
+  CrazyflieModel model(quad_options, CrazyflieModel::Hovering(quad_options, start,
+                                                              options.quad_start_yaw));
+
+  // ---- cameras and detectors ------------------------------------------------------
+  auto live = std::make_shared<LiveState>();
+  const QuadrotorShape shape;
+  auto source = std::make_shared<FunctionSceneSource>([script, live, shape](double t) {
+    DynamicScene s;
+    s.time_s = t;
+    if (t >= 0.0 && live->present) {
+      AddScriptedPerson(*script, t, 0, &s);
+      AddQuadrotor(live->world_T_quad, shape, 0, &s);
+    }
+    return s;
+  });
+  const auto renderer = std::make_shared<const DepthRenderer>(world.room);
+  const geometry::PinholeIntrinsics intrinsics =
+      geometry::PinholeIntrinsics::FromFov(scene.camera.hfov_rad, scene.camera.vfov_rad,
+                                           options.image_width, options.image_height);
+  const double period = 1.0 / options.camera_rate_hz;
+  std::mt19937_64 rng(detail::MixKey(options.seed, 0xCA));
+  std::uniform_real_distribution<double> phase01(0.0, 1.0);
+  const std::vector<geometry::Pose> poses = layout.Poses();
+  const size_t n_cam = poses.size();
+  std::vector<std::unique_ptr<SimulatedDepthCamera>> cameras;
+  std::vector<std::unique_ptr<PersonDetector>> person_detectors;
+  std::vector<std::unique_ptr<QuadrotorDetector>> quad_detectors;
+  PersonDetectorOptions pd_options = options.person_detector;
+  pd_options.warmup_frames = options.warmup_frames;
+  QuadrotorDetectorOptions qd_options = options.quadrotor_detector;
+  qd_options.warmup_frames = options.warmup_frames;
+  for (size_t i = 0; i < n_cam; ++i) {
+    DepthCameraOptions co;
+    co.camera_id = static_cast<int>(i);
+    co.world_T_camera = poses[i];
+    co.intrinsics = intrinsics;
+    co.min_depth_m = scene.camera.min_depth_m;
+    co.max_depth_m = scene.camera.max_depth_m;
+    co.rate_hz = options.camera_rate_hz;
+    // Exactly warmup_frames frames before t = 0, the next in [0, period).
+    co.phase_s = (phase01(rng) - options.warmup_frames) * period;
+    co.end_time_s = duration;
+    co.noise.enabled = options.noise;
+    co.noise.seed = detail::MixKey(options.seed, 0x100 + i);
+    cameras.push_back(std::make_unique<SimulatedDepthCamera>(renderer, source, co));
+    person_detectors.push_back(std::make_unique<PersonDetector>(pd_options));
+    quad_detectors.push_back(std::make_unique<QuadrotorDetector>(qd_options));
+  }
+  const geometry::FovLimits full_fov = scene.camera.FullFov();
+
+  // ---- tracker, goal chain, safety, control ------------------------------------------
+  FusionOptions fusion = options.fusion;
+  std::unique_ptr<Fuser> fuser = MakeFuser(fusion);
+  const GoalPlanner planner(options.goal);
+  GoalThreshold threshold(options.threshold);
+  GoalLowPassOptions lp = options.low_pass;
+  lp.weight = GoalLowPass::WeightForRate(lp.weight, options.low_pass_reference_hz,
+                                         options.control_rate_hz);
+  GoalLowPass low_pass(lp);
+  Geofence fence =
+      Geofence::FromBox({world.roi.min.x(), world.roi.min.y(), 0.0},
+                        {world.roi.max.x(), world.roi.max.y(), world.ceiling_z});
+  Safety safety(options.safety, fence);
+  Controller controller(options.controller);
+
+  // ---- loop -------------------------------------------------------------------------
+  std::vector<Detection> pending;
+  std::vector<double> last_person_match(n_cam, -1e300), last_quad_match(n_cam, -1e300);
+  std::optional<int> person_id, quad_id;
+  std::optional<Track> last_person, last_quad;
+  bool safety_started = false;
+  std::deque<std::pair<double, Eigen::Vector3d>> person_history;  // fused, for walking
+  constexpr double kWalkWindowS = 0.5;
+  const double control_period = 1.0 / options.control_rate_hz;
+  int64_t tick = 0;
+  double next_progress = 0.0;
+  Clock::duration render_t{}, detect_t{}, fuse_t{}, control_t{}, physics_t{};
+  auto wall_loop_start = Clock::now();
+  bool loop_clock_started = false;
+  summary.log.reserve(static_cast<size_t>(duration * options.control_rate_hz) + 2);
+
+  auto advance_model = [&](double t) {
+    if (t <= model.state().time_s) return;
+    const auto c0 = Clock::now();
+    model.Advance(t - model.state().time_s);
+    physics_t += Clock::now() - c0;
+  };
+
+  while (true) {
+    double t_cam = std::numeric_limits<double>::infinity();
+    size_t cam = 0;
+    for (size_t i = 0; i < n_cam; ++i) {
+      const double ti = cameras[i]->next_timestamp_s();
+      if (ti < t_cam) {
+        t_cam = ti;
+        cam = i;
+      }
+    }
+    const double t_tick = tick * control_period;
+    if (t_tick > duration + 1e-9 && !(t_cam <= duration)) break;
+    if (t_cam < t_tick) {
+      // ---- a camera frame -------------------------------------------------------
+      if (t_cam >= 0.0) {
+        if (!loop_clock_started) {
+          loop_clock_started = true;
+          wall_loop_start = Clock::now();
+        }
+        advance_model(t_cam);
+        live->present = true;
+        live->world_T_quad = PoseOf(model.state());
+        ++summary.timing.frames;
+      }
+      const auto c0 = Clock::now();
+      std::optional<DepthFrame> frame = cameras[cam]->Next();
+      const auto c1 = Clock::now();
+      if (t_cam >= 0.0) render_t += c1 - c0;
+      if (!frame) continue;
+      std::vector<Detection> dets = person_detectors[cam]->Detect(*frame);
+      std::vector<Detection> q = quad_detectors[cam]->Detect(*frame);
+      dets.insert(dets.end(), q.begin(), q.end());
+      if (t_cam >= 0.0) detect_t += Clock::now() - c1;
+      if (frame->timestamp_s >= 0.0) {
+        const Eigen::Vector3d head = script->StateAt(frame->timestamp_s).head_world;
+        const Eigen::Vector3d quad = model.state().position_world;
+        for (const Detection& d : dets) {
+          if (d.kind == ObjectKind::kPerson &&
+              (d.position_world - head).norm() <= options.detection_match_m)
+            last_person_match[cam] = frame->timestamp_s;
+          if (d.kind == ObjectKind::kQuadrotor &&
+              (d.position_world - quad).norm() <= options.detection_match_m)
+            last_quad_match[cam] = frame->timestamp_s;
+        }
+        pending.insert(pending.end(), dets.begin(), dets.end());
+      }
+      continue;
+    }
+
+    // ---- a control tick ---------------------------------------------------------------
+    const double t = t_tick;
+    ++tick;
+    if (!loop_clock_started) {
+      loop_clock_started = true;
+      wall_loop_start = Clock::now();
+    }
+    advance_model(t);
+    ++summary.timing.ticks;
+    const auto c0 = Clock::now();
+    const std::vector<Track> tracks = fuser->Update(pending, t);
+    pending.clear();
+    const auto c1 = Clock::now();
+    fuse_t += c1 - c0;
+
+    std::optional<Track> person = SelectTrack(tracks, ObjectKind::kPerson, person_id);
+    std::optional<Track> quad = SelectTrack(tracks, ObjectKind::kQuadrotor, quad_id);
+    if (person) {
+      person_id = person->id;
+      last_person = person;
+    }
+    if (quad) {
+      quad_id = quad->id;
+      last_quad = quad;
+    }
+    LogRow row;
+    row.time_s = t;
+    // Sign priors for the person detectors (see SimulationOptions).
+    if (tick == 1 && options.known_start_facing)
+      for (auto& d : person_detectors) d->SetYawHint(spec.start_yaw, t);
+    if (person) {
+      person_history.push_back({t, person->position_world});
+      while (person_history.size() > 2 && t - person_history[1].first >= kWalkWindowS)
+        person_history.pop_front();
+      std::optional<double> hint = person->yaw;
+      const auto& [t_old, p_old] = person_history.front();
+      if (t - t_old >= 0.5 * kWalkWindowS) {
+        const Eigen::Vector2d v =
+            (person->position_world - p_old).head<2>() / (t - t_old);
+        if (v.norm() > options.walking_hint_speed_mps) hint = std::atan2(v.y(), v.x());
+      }
+      if (hint)
+        for (auto& d : person_detectors) d->SetYawHint(*hint, t);
+    } else {
+      person_history.clear();
+    }
+    if (person && person->yaw) {
+      row.goal_raw = planner.Goal(person->position_world, *person->yaw);
+      threshold.Update(*row.goal_raw, t);
+    }
+    row.goal_held = threshold.goal();
+    if (person && row.goal_held)
+      row.goal_filtered = low_pass.Update(*row.goal_held);
+    else
+      row.goal_filtered = low_pass.value();
+
+    const double imu_yaw = model.ImuYaw();
+    AttitudeCommand cmd;
+    cmd.thrust_n = quad_options.HoverThrust();  // open-loop level hover by default
+    if (!safety_started && (last_quad || t >= options.startup_grace_s))
+      safety_started = true;
+    if (safety_started) {
+      SafetyInput in;
+      in.time_s = t;
+      in.goal = row.goal_filtered;
+      if (last_person) {
+        in.person_world = last_person->position_world;
+        in.person_last_seen_s = last_person->last_update_s;
+      }
+      if (last_quad) {
+        in.quadrotor = FlatPose{last_quad->position_world, imu_yaw};
+        in.quadrotor_last_seen_s = last_quad->last_update_s;
+      }
+      const SafetyOutput out = safety.Update(in);
+      row.mode = out.mode;
+      if (out.motors_off) {
+        cmd = AttitudeCommand{};
+      } else if (out.mode == FlightMode::kBlindDescent) {
+        cmd = safety.BlindDescentCommand(quad_options.HoverThrust());
+      } else if (out.has_goal && in.quadrotor) {
+        row.goal_command = out.goal;
+        cmd = controller.Update(out.goal, *in.quadrotor, t);
+      }
+    }
+    model.SetCommand(cmd);
+    row.command = cmd;
+    control_t += Clock::now() - c1;
+
+    // Truth and camera counts.
+    const PersonState ps = script->StateAt(t);
+    row.person_head_truth = ps.head_world;
+    row.person_yaw_truth = ps.yaw;
+    const FlatPose qt = model.TruePose();
+    row.quad_truth = qt.position_world;
+    row.quad_yaw_truth = qt.yaw;
+    row.quad_imu_yaw = imu_yaw;
+    if (person)
+      row.person_fused = TrackSample{person->id, person->position_world, person->yaw};
+    if (quad) row.quad_fused = TrackSample{quad->id, quad->position_world, std::nullopt};
+    const double recent = 1.5 * period;
+    for (size_t i = 0; i < n_cam; ++i) {
+      row.person_cameras_fov += InFov(poses[i], full_fov, row.person_head_truth);
+      row.quad_cameras_fov += InFov(poses[i], full_fov, row.quad_truth);
+      row.person_cameras_detecting += t - last_person_match[i] <= recent;
+      row.quad_cameras_detecting += t - last_quad_match[i] <= recent;
+    }
+    summary.log.push_back(std::move(row));
+
+    if (progress && t >= next_progress) {
+      progress(t, duration);
+      next_progress = t + 0.5;
+    }
+    if (stop && stop->stop_requested()) {
+      summary.stopped = true;
+      break;
+    }
+  }
+  summary.simulated_s = summary.log.empty() ? 0.0 : summary.log.back().time_s;
+  summary.metrics = ComputeMetrics(summary.log, options.metrics);
+
+  // ---- timing ------------------------------------------------------------------------
+  SimulationTiming& tm = summary.timing;
+  const double loop_wall =
+      std::chrono::duration<double>(Clock::now() - wall_loop_start).count();
+  tm.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  tm.realtime_factor = loop_wall > 0.0 ? summary.simulated_s / loop_wall : 0.0;
+  tm.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  tm.cpu_realtime_factor = tm.cpu_s > 0.0 ? summary.simulated_s / tm.cpu_s : 0.0;
+  if (tm.frames > 0) {
+    tm.render_ms_per_frame = Ms(render_t) / tm.frames;
+    tm.detect_ms_per_frame = Ms(detect_t) / tm.frames;
+  }
+  if (tm.ticks > 0) {
+    tm.fuse_ms_per_tick = Ms(fuse_t) / tm.ticks;
+    tm.control_ms_per_tick = Ms(control_t) / tm.ticks;
+    tm.physics_ms_per_tick = Ms(physics_t) / tm.ticks;
+  }
+  // One frame per camera per camera period, ticks per camera period.
+  tm.pipeline_ms_per_period = tm.detect_ms_per_frame * static_cast<double>(n_cam) +
+                              (tm.fuse_ms_per_tick + tm.control_ms_per_tick) *
+                                  options.control_rate_hz / options.camera_rate_hz;
+
+  // ---- outputs -----------------------------------------------------------------------
+  if (!options.output_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(options.output_dir, ec);
+    if (ec) throw std::runtime_error("cannot create " + options.output_dir);
+    std::ostringstream extra;
+    extra << "{\"run\": {\"seed\": " << options.seed << ", \"fusion\": \""
+          << ToString(options.fusion.mode) << "\", \"cameras\": " << n_cam
+          << ", \"camera_rate_hz\": " << options.camera_rate_hz << ", \"resolution\": ["
+          << options.image_width << ", " << options.image_height
+          << "], \"control_rate_hz\": " << options.control_rate_hz
+          << ", \"noise\": " << (options.noise ? "true" : "false")
+          << ", \"stopped\": " << (summary.stopped ? "true" : "false")
+          << ", \"simulated_s\": " << summary.simulated_s << "}}";
+    const std::string metrics_path = JoinPath(options.output_dir, "metrics.json");
+    WriteFileAtomically(metrics_path, MetricsToJson(summary.metrics, extra.str()));
+    summary.files.push_back(metrics_path);
+    // Wall-clock figures vary from run to run: kept out of metrics.json.
+    std::ostringstream timing;
+    timing << "{\n  \"wall_s\": " << tm.wall_s
+           << ",\n  \"realtime_factor\": " << tm.realtime_factor
+           << ",\n  \"cpu_s\": " << tm.cpu_s
+           << ",\n  \"cpu_realtime_factor\": " << tm.cpu_realtime_factor
+           << ",\n  \"frames\": " << tm.frames << ",\n  \"ticks\": " << tm.ticks
+           << ",\n  \"render_ms_per_frame\": " << tm.render_ms_per_frame
+           << ",\n  \"detect_ms_per_frame\": " << tm.detect_ms_per_frame
+           << ",\n  \"fuse_ms_per_tick\": " << tm.fuse_ms_per_tick
+           << ",\n  \"control_ms_per_tick\": " << tm.control_ms_per_tick
+           << ",\n  \"physics_ms_per_tick\": " << tm.physics_ms_per_tick
+           << ",\n  \"pipeline_ms_per_period\": " << tm.pipeline_ms_per_period << "\n}\n";
+    const std::string timing_path = JoinPath(options.output_dir, "timing.json");
+    WriteFileAtomically(timing_path, timing.str());
+    summary.files.push_back(timing_path);
+    const std::string log_path = JoinPath(options.output_dir, "log.csv");
+    WriteFileAtomically(log_path, LogToCsv(summary.log));
+    summary.files.push_back(log_path);
+    if (options.plots) {
+      const PlotContext ctx =
+          MakePlotContext(scene, layout,
+                          (scene.name.empty() ? std::string("simulation") : scene.name) +
+                              " - " + std::string(ToString(options.fusion.mode)) +
+                              " fusion, seed " + std::to_string(options.seed));
+      for (const char* ext : {".svg", ".png"}) {
+        const std::string top =
+            JoinPath(options.output_dir, std::string("trajectory-top") + ext);
+        WriteTrajectoryPlot(top, ctx, summary.log);
+        summary.files.push_back(top);
+        const std::string ts =
+            JoinPath(options.output_dir, std::string("timeseries") + ext);
+        WriteTimeSeriesPlot(ts, ctx, summary.log);
+        summary.files.push_back(ts);
+      }
+    }
+  }
+  return summary;
+}
+
+}  // namespace vantage::runtime

@@ -1,0 +1,162 @@
+// Speed of the simulated depth cameras and the per-camera detectors: frames/s
+// ("items_per_second") at 320 x 240 and 640 x 480 for the seed lab (walls, a
+// PersonScript person, a quadrotor), one Kinect-like camera on the rail.
+//   ./vantage_bench_runtime --benchmark_filter='Render|Detect|Camera'
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <numbers>
+
+#include "vantage/runtime/depth_camera_sim.hpp"
+#include "vantage/runtime/detectors.hpp"
+#include "vantage/runtime/person_script.hpp"
+
+namespace vantage::runtime {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+geometry::Room LabRoom() {
+  geometry::Room room;
+  AddEnclosure({-0.5, -0.5}, {3.5, 4.0}, 0.0, 3.0, &room);
+  return room;
+}
+
+DynamicScene LabScene(double t) {
+  static const PersonScript script([] {
+    PersonScriptSpec spec;
+    spec.start_xy = {1.5, 1.75};
+    spec.start_yaw = -std::numbers::pi / 2;
+    spec.actions.push_back(PersonAction::Stand(1e6));
+    return spec;
+  }());
+  DynamicScene scene;
+  scene.time_s = t;
+  AddScriptedPerson(script, t, 0, &scene);
+  geometry::Pose quad = geometry::Pose::Identity();
+  quad.translation() = Eigen::Vector3d(1.2, 1.0, 2.1);
+  AddQuadrotor(quad, {}, 1, &scene);
+  return scene;
+}
+
+DepthCameraOptions LabCamera(int width) {
+  DepthCameraOptions o;
+  o.world_T_camera =
+      geometry::MakeWorldTCamera({1.5, 0.0, 2.55}, {90 * kDeg, 15 * kDeg, 0});
+  o.intrinsics =
+      geometry::PinholeIntrinsics::FromFov(57 * kDeg, 43 * kDeg, width, width * 3 / 4);
+  return o;
+}
+
+void BM_RenderIdeal(benchmark::State& state) {
+  const DepthRenderer renderer(LabRoom());
+  const DepthCameraOptions o = LabCamera(static_cast<int>(state.range(0)));
+  const DynamicScene scene = LabScene(0.0);
+  for (auto _ : state) {
+    RenderedView view = renderer.Render(o.world_T_camera, o.intrinsics, scene);
+    benchmark::DoNotOptimize(view.depth.depth.data());
+  }
+  state.SetItemsProcessed(state.iterations());  // frames
+  state.counters["rays_per_second"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * o.intrinsics.width * o.intrinsics.height,
+      benchmark::Counter::kIsRate);
+}
+// Wall clock (frames/s the rows' TBB threads deliver) and process CPU time (the
+// throughput per core, robust to other load on a shared machine).
+BENCHMARK(BM_RenderIdeal)
+    ->Arg(320)
+    ->Arg(640)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RenderIdeal)
+    ->Arg(320)
+    ->Arg(640)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+void BM_KinectNoise(benchmark::State& state) {
+  const DepthRenderer renderer(LabRoom());
+  const DepthCameraOptions o = LabCamera(static_cast<int>(state.range(0)));
+  const RenderedView view =
+      renderer.Render(o.world_T_camera, o.intrinsics, LabScene(0.0));
+  uint64_t key = 0;
+  for (auto _ : state) {
+    DepthImage img = ApplyKinectNoise(view, o.noise, o.min_depth_m, o.max_depth_m, ++key);
+    benchmark::DoNotOptimize(img.depth.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_KinectNoise)
+    ->Arg(320)
+    ->Arg(640)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_KinectNoise)
+    ->Arg(320)
+    ->Arg(640)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+// A whole frame of SimulatedDepthCamera: scene at t, dynamic scene build,
+// render, noise.
+void BM_SimulatedCameraFrame(benchmark::State& state) {
+  auto renderer = std::make_shared<DepthRenderer>(LabRoom());
+  auto source = std::make_shared<FunctionSceneSource>(LabScene);
+  SimulatedDepthCamera camera(renderer, source,
+                              LabCamera(static_cast<int>(state.range(0))));
+  for (auto _ : state) {
+    auto frame = camera.Next();
+    benchmark::DoNotOptimize(frame->image.depth.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SimulatedCameraFrame)
+    ->Arg(320)
+    ->Arg(640)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_SimulatedCameraFrame)
+    ->Arg(320)
+    ->Arg(640)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+template <typename DetectorT>
+void BM_Detect(benchmark::State& state) {
+  auto renderer = std::make_shared<DepthRenderer>(LabRoom());
+  DepthCameraOptions o = LabCamera(static_cast<int>(state.range(0)));
+  auto empty =
+      std::make_shared<FunctionSceneSource>([](double) { return DynamicScene{}; });
+  SimulatedDepthCamera warm(renderer, empty, o);
+  typename DetectorT::Options options;
+  options.warmup_frames = 10;
+  DetectorT detector(options);
+  for (int i = 0; i < options.warmup_frames; ++i) detector.Detect(*warm.Next());
+  auto source = std::make_shared<FunctionSceneSource>(LabScene);
+  o.noise.seed = 7;
+  const DepthFrame frame = *SimulatedDepthCamera(renderer, source, o).Next();
+  size_t found = 0;
+  for (auto _ : state) found += detector.Detect(frame).size();
+  if (found == 0) state.SkipWithError("nothing detected");
+  state.SetItemsProcessed(state.iterations());
+}
+
+struct Quadrotor : QuadrotorDetector {
+  using Options = QuadrotorDetectorOptions;
+  using QuadrotorDetector::QuadrotorDetector;
+};
+struct Person : PersonDetector {
+  using Options = PersonDetectorOptions;
+  using PersonDetector::PersonDetector;
+};
+
+void BM_DetectQuadrotor(benchmark::State& state) { BM_Detect<Quadrotor>(state); }
+void BM_DetectPerson(benchmark::State& state) { BM_Detect<Person>(state); }
+BENCHMARK(BM_DetectQuadrotor)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectPerson)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace vantage::runtime
+
+BENCHMARK_MAIN();

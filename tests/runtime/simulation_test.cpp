@@ -1,0 +1,150 @@
+#include "vantage/runtime/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "vantage/geometry/scene_io.hpp"
+#include "vantage/geometry/units.hpp"
+
+namespace vantage::runtime {
+namespace {
+
+using geometry::DegToRad;
+
+const geometry::Scene& SeedLab() {
+  static const geometry::Scene scene = geometry::LoadScene(
+      std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml");
+  return scene;
+}
+
+// The 5-camera layout `vantage plan examples/seed-lab/scene.yaml` found (set
+// cover, seed 1): every ROI point covered once by the paper's reduced FOV.
+layout::Layout SeedLabLayout() {
+  const double states[5][3] = {{0.0275, 18.08, -21.69},
+                               {6.3876, 23.14, 38.99},
+                               {9.1636, 18.16, 15.01},
+                               {9.0742, 18.11, 59.78},
+                               {12.3706, 28.89, 26.67}};
+  std::vector<layout::RailCameraState> s;
+  for (const auto& st : states)
+    s.push_back({"lab", geometry::RailState{st[0], DegToRad(st[1]), DegToRad(st[2])}});
+  return layout::LayoutFromRailStates(SeedLab(), s);
+}
+
+// The person stands still at the paper path's first point, facing +x.
+PersonScriptSpec StandStill(double seconds) {
+  PersonScriptSpec spec;
+  spec.start_xy = {0.4, 1.75};
+  spec.start_yaw = 0.0;
+  spec.actions.push_back(PersonAction::Stand(seconds));
+  return spec;
+}
+
+SimulationOptions ShortRun(double duration_s) {
+  SimulationOptions o;
+  o.duration_s = duration_s;
+  o.script = StandStill(duration_s);
+  // Test speed: 10 Hz cameras at 240 x 180 (the quadrotor spans ~7 px at 3 m).
+  o.camera_rate_hz = 10.0;
+  o.image_width = 240;
+  o.image_height = 180;
+  o.warmup_frames = 5;
+  return o;
+}
+
+TEST(SimulationOptionsTest, ValidateNamesTheBadField) {
+  EXPECT_EQ(SimulationOptions{}.validate(), "");
+  SimulationOptions o;
+  o.camera_rate_hz = 60.0;
+  EXPECT_NE(o.validate().find("camera_rate_hz"), std::string::npos);
+  o = {};
+  o.image_width = 4;
+  EXPECT_NE(o.validate().find("image size"), std::string::npos);
+  o = {};
+  o.physics_rate_hz = 100.0;
+  EXPECT_NE(o.validate().find("physics_rate_hz"), std::string::npos);
+  o = {};
+  o.threshold.position_threshold_m = -1.0;
+  EXPECT_NE(o.validate().find("threshold"), std::string::npos);
+  EXPECT_THROW(RunSimulation(SeedLab(), SeedLabLayout(), o), std::invalid_argument);
+  EXPECT_THROW(RunSimulation(SeedLab(), layout::Layout{}, SimulationOptions{}),
+               std::invalid_argument);
+}
+
+// Closed loop: the quadrotor starts hovering at the area's centre (1 m), the
+// person's goal is 1.5 m in front of the face and 0.6 m above it; after 20 s
+// the quadrotor must have flown there and hold it.
+TEST(RunSimulationTest, QuadrotorReachesTheGoalOfAStandingPerson) {
+  SimulationOptions o = ShortRun(20.0);
+  o.output_dir =
+      (std::filesystem::path(VANTAGE_BINARY_DIR) / "tests_tmp" / "sim_stand").string();
+  const SimulationSummary s = RunSimulation(SeedLab(), SeedLabLayout(), o);
+  const SimulationMetrics& m = s.metrics;
+  ASSERT_FALSE(s.log.empty());
+  EXPECT_NEAR(s.simulated_s, 20.0, 0.05);
+  EXPECT_FALSE(s.stopped);
+
+  // The goal the planner derives from the truth: the fused one must be close.
+  const LogRow& last = s.log.back();
+  const Eigen::Vector3d expected_goal =
+      last.person_head_truth + Eigen::Vector3d(1.5, 0.0, 0.6);
+  ASSERT_TRUE(last.goal_held.has_value());
+  EXPECT_LT((last.goal_held->position_world - expected_goal).norm(), 0.15);
+  EXPECT_NEAR(geometry::WrapAngle(last.goal_held->yaw - geometry::kPi), 0.0, 0.2);
+  EXPECT_LT(m.final_goal_distance_m, 0.3);
+  EXPECT_EQ(last.mode, FlightMode::kFollow);
+
+  // Head tracking of a standing person: the paper's 10 cm / 0.2 rad.
+  EXPECT_GT(m.person.position_error.count, 500);
+  std::cout << FormatMetricsText(m);
+  EXPECT_LT(m.person.position_error.mean, 0.10);
+  EXPECT_LT(m.person.yaw_error.mean, 0.2);
+  EXPECT_LT(m.quadrotor.position_error.mean, 0.10);
+  EXPECT_EQ(m.person.id_switches, 0);
+  EXPECT_EQ(m.quadrotor.id_switches, 0);
+  EXPECT_GE(m.person.cameras_fov.min, 1);
+
+  // The files, and no temporaries left.
+  for (const char* f : {"metrics.json", "log.csv", "trajectory-top.svg",
+                        "trajectory-top.png", "timeseries.svg", "timeseries.png"})
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(o.output_dir) / f)) << f;
+  for (const auto& e : std::filesystem::directory_iterator(o.output_dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST(RunSimulationTest, SameSeedSameMetricsOtherSeedOtherLog) {
+  for (FusionMode mode : {FusionMode::kPaper, FusionMode::kKalman}) {
+    SimulationOptions o = ShortRun(2.0);
+    o.fusion.mode = mode;
+    o.plots = false;
+    const SimulationSummary a = RunSimulation(SeedLab(), SeedLabLayout(), o);
+    const SimulationSummary b = RunSimulation(SeedLab(), SeedLabLayout(), o);
+    EXPECT_EQ(MetricsToJson(a.metrics), MetricsToJson(b.metrics));
+    EXPECT_EQ(LogToCsv(a.log), LogToCsv(b.log));
+    o.seed = 2;
+    const SimulationSummary c = RunSimulation(SeedLab(), SeedLabLayout(), o);
+    EXPECT_NE(LogToCsv(a.log), LogToCsv(c.log));
+  }
+}
+
+TEST(RunSimulationTest, StopTokenEndsTheRunEarly) {
+  SimulationOptions o = ShortRun(30.0);
+  layout::StopToken stop;
+  int calls = 0;
+  const SimulationSummary s =
+      RunSimulation(SeedLab(), SeedLabLayout(), o, &stop, [&](double t, double total) {
+        ++calls;
+        EXPECT_DOUBLE_EQ(total, 30.0);
+        if (t >= 1.0) stop.RequestStop();
+      });
+  EXPECT_TRUE(s.stopped);
+  EXPECT_GT(calls, 1);
+  EXPECT_LT(s.simulated_s, 1.2);
+  EXPECT_EQ(s.metrics.samples, static_cast<int>(s.log.size()));
+}
+
+}  // namespace
+}  // namespace vantage::runtime

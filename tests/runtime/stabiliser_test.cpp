@@ -1,0 +1,223 @@
+#include "vantage/runtime/stabiliser.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "vantage/geometry/units.hpp"
+
+namespace vantage::runtime {
+namespace {
+
+using geometry::DegToRad;
+using geometry::MakeWorldTCamera;
+using geometry::PinholeIntrinsics;
+using geometry::Pose;
+
+// An axis-aligned rectangle on the plane p[axis] = value (infinite if no bounds).
+struct Plate {
+  int axis;
+  double value;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(-1e9);
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(1e9);
+};
+
+// Ray-cast reference renderer: optical depth of the nearest plate per pixel.
+DepthImage Render(const std::vector<Plate>& scene, const PinholeIntrinsics& k,
+                  const Pose& world_T_camera) {
+  DepthImage img(k.width, k.height, 0.0f);
+  const Eigen::Matrix3d r =
+      world_T_camera.linear() * geometry::CameraRotationFromOptical();
+  const Eigen::Vector3d o = world_T_camera.translation();
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      const Eigen::Vector3d d =
+          r * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+      double best = std::numeric_limits<double>::infinity();
+      for (const Plate& p : scene) {
+        if (std::abs(d(p.axis)) < 1e-12) continue;
+        const double s = (p.value - o(p.axis)) / d(p.axis);  // = optical depth
+        if (s <= 0.0 || s >= best) continue;
+        const Eigen::Vector3d hit = o + s * d;
+        bool inside = true;
+        for (int a = 0; a < 3; ++a)
+          if (a != p.axis && (hit(a) < p.lo(a) || hit(a) > p.hi(a))) inside = false;
+        if (inside) best = s;
+      }
+      if (std::isfinite(best)) img.at(u, v) = static_cast<float>(best);
+    }
+  return img;
+}
+
+PinholeIntrinsics SmallKinect() {
+  return PinholeIntrinsics::FromFov(DegToRad(57.0), DegToRad(43.0), 160, 120);
+}
+
+TEST(Stabiliser, IdentityPoseReturnsTheImage) {
+  const PinholeIntrinsics k = SmallKinect();
+  DepthImage img(k.width, k.height);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> depth(0.5f, 4.5f);
+  std::bernoulli_distribution hole(0.1);
+  for (float& z : img.depth) z = hole(rng) ? 0.0f : depth(rng);
+  StabiliserOptions o;
+  o.median_window = 1;
+  Stabiliser s(k, k, o);
+  const Pose pose = MakeWorldTCamera({1.0, 2.0, 1.5}, {0.4, 0.2, 0.05});
+  s.SetStaticPose(pose);
+  EXPECT_EQ(s.Stabilise(img, pose).depth, img.depth);
+  EXPECT_EQ(s.Warp(img, pose).depth, img.depth);
+}
+
+TEST(Stabiliser, IdentityPoseWithMedianKeepsAConstantImage) {
+  const PinholeIntrinsics k = SmallKinect();
+  const DepthImage img(k.width, k.height, 2.5f);
+  Stabiliser s(k, k);
+  EXPECT_EQ(s.Stabilise(img, Pose::Identity()).depth, img.depth);
+}
+
+struct Comparison {
+  double valid_fraction;  // warped valid among directly-rendered valid pixels
+  double median_rel_error;
+  double p95_rel_error;
+};
+
+// Pixels of the direct render whose world point is inside the other camera's
+// image (what warping can possibly fill; the scenes here have no occlusion).
+std::vector<char> SeenBy(const DepthImage& direct, const PinholeIntrinsics& k,
+                         const Pose& world_T_direct, const Pose& world_T_other) {
+  const Eigen::Matrix3d& c = geometry::CameraRotationFromOptical();
+  std::vector<char> mask(direct.depth.size(), 0);
+  for (int v = 0; v < direct.height; ++v)
+    for (int u = 0; u < direct.width; ++u) {
+      if (!(direct.at(u, v) > 0.0f)) continue;
+      const Eigen::Vector3d p_world =
+          world_T_direct *
+          (c * geometry::BackProject(k, Eigen::Vector2d(u, v), direct.at(u, v)));
+      const Eigen::Vector3d p_other = c.transpose() * (world_T_other.inverse() * p_world);
+      if (p_other.z() <= 0.0) continue;
+      const Eigen::Vector2d uv = geometry::Project(k, p_other);
+      mask[static_cast<size_t>(v) * direct.width + u] =
+          uv.x() >= 0 && uv.y() >= 0 && uv.x() <= k.width - 1 && uv.y() <= k.height - 1;
+    }
+  return mask;
+}
+
+Comparison Compare(const DepthImage& warped, const DepthImage& direct, int border,
+                   const std::vector<char>* mask = nullptr) {
+  int valid = 0, both = 0;
+  std::vector<double> errors;
+  for (int v = border; v < direct.height - border; ++v)
+    for (int u = border; u < direct.width - border; ++u) {
+      if (!(direct.at(u, v) > 0.0f)) continue;
+      if (mask && !(*mask)[static_cast<size_t>(v) * direct.width + u]) continue;
+      ++valid;
+      if (!(warped.at(u, v) > 0.0f)) continue;
+      ++both;
+      errors.push_back(std::abs(warped.at(u, v) - direct.at(u, v)) / direct.at(u, v));
+    }
+  std::sort(errors.begin(), errors.end());
+  Comparison c{};
+  c.valid_fraction = valid ? double(both) / valid : 0.0;
+  if (!errors.empty()) {
+    c.median_rel_error = errors[errors.size() / 2];
+    c.p95_rel_error = errors[errors.size() * 95 / 100];
+  }
+  return c;
+}
+
+// FollowMe's claim: the warped image of a moving camera looks like the image of
+// the static one. Floor and wall rendered from a tilted, shifted, rolled camera
+// and warped must match the direct render from the virtual camera.
+TEST(Stabiliser, TiltedCameraWarpMatchesTheVirtualCameraRender) {
+  const PinholeIntrinsics k = SmallKinect();
+  const std::vector<Plate> scene = {{2, 0.0}, {0, 4.0}};  // floor z = 0, wall x = 4
+  const Pose world_T_static =
+      MakeWorldTCamera({0.0, 0.0, 1.2}, {0.0, DegToRad(20.0), 0.0});
+  const Pose world_T_current = MakeWorldTCamera(
+      {0.1, -0.05, 1.28}, {DegToRad(3.0), DegToRad(25.0), DegToRad(2.0)});
+  Stabiliser s(k, k);
+  s.SetStaticPose(world_T_static);
+  const DepthImage warped =
+      s.Stabilise(Render(scene, k, world_T_current), world_T_current);
+  const DepthImage direct = Render(scene, k, world_T_static);
+  const std::vector<char> seen = SeenBy(direct, k, world_T_static, world_T_current);
+  const Comparison c = Compare(warped, direct, 3, &seen);
+  EXPECT_GT(c.valid_fraction, 0.97);
+  EXPECT_LT(c.median_rel_error, 0.005);
+  EXPECT_LT(c.p95_rel_error, 0.03);
+
+  // Without warping, the raw image is far off (the test can fail).
+  const Comparison raw = Compare(Render(scene, k, world_T_current), direct, 3, &seen);
+  EXPECT_GT(raw.median_rel_error, 10.0 * c.median_rel_error);
+}
+
+TEST(Stabiliser, ZBufferKeepsTheNearerPoint) {
+  const PinholeIntrinsics k = SmallKinect();
+  Plate plate{0, 2.0};
+  plate.lo = {0.0, -0.3, 0.9};
+  plate.hi = {0.0, 0.3, 1.5};
+  const std::vector<Plate> scene = {{0, 4.0}, plate};
+  const Pose world_T_static = MakeWorldTCamera({0.0, 0.0, 1.2}, {});
+  // 0.35 m to the side: the current camera sees wall behind the plate that the
+  // static camera cannot; those points land on the plate's pixels.
+  const Pose world_T_current = MakeWorldTCamera({0.0, 0.35, 1.2}, {});
+  StabiliserOptions o;
+  o.median_window = 1;
+  Stabiliser s(k, k, o);
+  s.SetStaticPose(world_T_static);
+  const DepthImage warped = s.Warp(Render(scene, k, world_T_current), world_T_current);
+  const DepthImage direct = Render(scene, k, world_T_static);
+  int plate_pixels = 0, near = 0, far = 0;
+  for (int v = 2; v < k.height - 2; ++v)
+    for (int u = 2; u < k.width - 2; ++u) {
+      bool interior = true;  // plate pixel away from its edges
+      for (int dv = -2; dv <= 2; ++dv)
+        for (int du = -2; du <= 2; ++du)
+          if (std::abs(direct.at(u + du, v + dv) - 2.0f) > 1e-3f) interior = false;
+      if (!interior || !(warped.at(u, v) > 0.0f)) continue;
+      ++plate_pixels;
+      if (std::abs(warped.at(u, v) - 2.0f) < 0.01f) ++near;
+      if (warped.at(u, v) > 3.9f) ++far;
+    }
+  ASSERT_GT(plate_pixels, 100);
+  EXPECT_EQ(far, 0);
+  EXPECT_EQ(near, plate_pixels);
+}
+
+TEST(Stabiliser, MedianFillsSingleHoles) {
+  DepthImage img(40, 30, 2.0f);
+  for (int v = 0; v < img.height; v += 4)
+    for (int u = 0; u < img.width; u += 5) img.at(u, v) = 0.0f;  // incl. corners
+  const DepthImage out = Stabiliser::Median(img, 5, false);
+  for (float z : out.depth) EXPECT_FLOAT_EQ(z, 2.0f);
+}
+
+TEST(Stabiliser, MedianIsAMedianAndLargeGapsStayEmpty) {
+  DepthImage img(20, 20, 1.0f);
+  img.at(10, 10) = 9.0f;  // an outlier disappears
+  for (int v = 0; v < 8; ++v)
+    for (int u = 0; u < 8; ++u) img.at(u, v) = 0.0f;  // 8x8 gap in the corner
+  const DepthImage paper = Stabiliser::Median(img, 5, false);
+  EXPECT_FLOAT_EQ(paper.at(10, 10), 1.0f);
+  EXPECT_FLOAT_EQ(paper.at(3, 3), 0.0f);  // gap interior: all 25 neighbours missing
+  // Hole-filling variant: valid pixels are untouched, missing ones take the
+  // median of their valid neighbours.
+  const DepthImage holes = Stabiliser::Median(img, 5, true);
+  EXPECT_FLOAT_EQ(holes.at(10, 10), 9.0f);
+  EXPECT_FLOAT_EQ(holes.at(7, 7), 1.0f);
+  EXPECT_FLOAT_EQ(holes.at(3, 3), 0.0f);
+}
+
+TEST(Stabiliser, OptionsValidate) {
+  EXPECT_EQ(StabiliserOptions{}.validate(), "");
+  StabiliserOptions o;
+  o.median_window = 4;
+  EXPECT_NE(o.validate(), "");
+}
+
+}  // namespace
+}  // namespace vantage::runtime
