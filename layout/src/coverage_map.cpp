@@ -153,9 +153,40 @@ void DrawCells(cairo_t* cr, const Canvas& cv, const coverage::RoiSamples& roi,
   }
 }
 
+// Mesh triangles that reach into the ROI's height range, as one translucent
+// footprint (a group, so overlapping triangles do not darken each other). Floors
+// and ceilings outside that range would cover the whole map and are left out.
+void DrawMeshFootprints(cairo_t* cr, const Canvas& cv, const geometry::Scene& scene,
+                        const coverage::RoiSamples& roi) {
+  if (scene.room.meshes.empty() || roi.size() == 0) return;
+  double z0 = roi.z[0], z1 = roi.z[0];
+  for (size_t i = 0; i < roi.size(); ++i) {
+    z0 = std::min<double>(z0, roi.z[i]);
+    z1 = std::max<double>(z1, roi.z[i]);
+  }
+  const double half = 0.5 * roi.step_m;
+  cairo_push_group(cr);
+  cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
+  cairo_set_line_width(cr, 0.5);  // closes hairline gaps between triangles
+  for (const auto& mesh : scene.room.meshes)
+    for (const auto& t : mesh.triangles) {
+      const Eigen::Vector3f& a = mesh.vertices[t[0]];
+      const Eigen::Vector3f& b = mesh.vertices[t[1]];
+      const Eigen::Vector3f& c = mesh.vertices[t[2]];
+      const double lo = std::min({a.z(), b.z(), c.z()}), hi = std::max({a.z(), b.z(), c.z()});
+      if (hi < z0 - half || lo > z1 + half) continue;
+      Polygon(cr, cv, {{a.x(), a.y()}, {b.x(), b.y()}, {c.x(), c.y()}});
+      cairo_fill_preserve(cr);
+      cairo_stroke(cr);
+    }
+  cairo_pop_group_to_source(cr);
+  cairo_paint_with_alpha(cr, 0.55);
+}
+
 void DrawScene(cairo_t* cr, const Canvas& cv, const geometry::Scene& scene,
-               const HeatMapOptions& o) {
+               const coverage::RoiSamples& roi, const HeatMapOptions& o) {
   if (o.draw_room) {
+    DrawMeshFootprints(cr, cv, scene, roi);
     auto solid = [&](const std::vector<Eigen::Vector2d>& xy) {
       Polygon(cr, cv, xy);
       cairo_set_source_rgba(cr, 0.45, 0.45, 0.45, 0.55);
@@ -422,7 +453,7 @@ void Draw(cairo_t* cr, const Canvas& cv, const geometry::Scene& scene,
   cairo_rectangle(cr, cv.u(cv.world.x0), cv.v(cv.world.y1), cv.plot_w(), cv.plot_h());
   cairo_clip(cr);
   DrawCells(cr, cv, roi, n, o, n_max);
-  DrawScene(cr, cv, scene, o);
+  DrawScene(cr, cv, scene, roi, o);
   DrawCameras(cr, cv, layout);
   cairo_restore(cr);
 

@@ -513,24 +513,25 @@ std::vector<Box2> DrawRails(cairo_t* cr, const PlanData& d, const View& v, doubl
     }
     // Vertex names (corners).
     Font(cr, font, true);
-    const int vertices = static_cast<int>(rail.vertices().size()) - (rail.closed() ? 1 : 0);
-    for (int i = 0; i <= vertices; ++i) {
-      const bool end = i == vertices;
-      if (end && rail.closed()) break;
-      const double s = end ? length : rail.cumulative_lengths()[i];
-      const Vector2d p = v.P(end ? rail.vertices().back() : rail.vertices()[i]);
+    const int vertices =
+        static_cast<int>(rail.vertices().size()) - (rail.closed() ? 1 : 0);
+    for (int i = 0; i < vertices; ++i) {
+      // The last vertex of an open rail is its end: say how long it is.
+      const bool end = !rail.closed() && i == vertices - 1;
+      const double s = rail.cumulative_lengths()[i];
+      const Vector2d p = v.P(rail.vertices()[i]);
       const Vector2d out = -View::Dir(rail.BaseYawAt(s));
       // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on
       // "literal" + std::to_string().
       std::string name = "V";
-      name += std::to_string(end ? vertices : i);
+      name += std::to_string(i);
       if (i == 0 && d.scene->rails.size() > 1) name = rail.id() + " V0";
       if (end) name += Fmt(" (end %.2f)", length);
       cairo_text_extents_t e;
       cairo_text_extents(cr, name.c_str(), &e);
-      const Vector2d q = PlaceLabel(p + 2.0 * kPtPerMm * out, 0.5 * e.x_advance + 1.2,
-                                    0.5 * e.height + 1.2, std::atan2(out.y(), out.x()), v.area,
-                                    &taken);
+      const Vector2d q =
+          PlaceLabel(p + 2.0 * kPtPerMm * out, 0.5 * e.x_advance + 1.2,
+                     0.5 * e.height + 1.2, std::atan2(out.y(), out.x()), v.area, &taken);
       BoxedText(cr, q.x(), q.y(), name, kRailColour);
     }
   }
@@ -605,11 +606,11 @@ void DrawCameraLabels(cairo_t* cr, const PlanData& d, const View& v,
 }
 
 void DrawScaleBar(cairo_t* cr, const View& v, double denominator, Vector2d at,
-                  double font) {
-  // Four alternating blocks of a round length, at most 85 mm in all.
+                  double max_length_pt, double font) {
+  // Four alternating blocks of a round length, at most max_length_pt in all.
   double unit = 0.1;
-  for (double u : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0})
-    if (u * v.pt_per_m * 4 <= 85.0 * kPtPerMm) unit = u;
+  for (double u : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0})
+    if (u * v.pt_per_m * 4 <= max_length_pt) unit = u;
   const int blocks = 4;
   const double w = unit * v.pt_per_m;
   const double h = 1.6 * kPtPerMm;
@@ -770,8 +771,10 @@ double DrawPlan(cairo_t* cr, const PlanData& d, Rect area, const PlanStyle& styl
   // The strip: axes left, scale bar right.
   const double strip_bottom = area.y + area.h;
   DrawAxes(cr, {area.x + 5.0 * kPtPerMm, strip_bottom - 2.5 * kPtPerMm}, style.font);
-  DrawScaleBar(cr, v, denominator,
-               {area.x + 0.5 * area.w - 20.0 * kPtPerMm, strip_bottom - 5.0 * kPtPerMm},
+  // Right of the axes (about 30 mm), up to 85 mm long, inside the area.
+  const double bar_x = area.x + 34.0 * kPtPerMm;
+  DrawScaleBar(cr, v, denominator, {bar_x, strip_bottom - 5.0 * kPtPerMm},
+               std::min(85.0 * kPtPerMm, area.x + area.w - bar_x - 8.0 * kPtPerMm),
                style.font);
   return denominator;
 }
@@ -1291,8 +1294,9 @@ void DrawCameraSheet(cairo_t* cr, const PlanData& d, size_t i, int page_no, int 
   SetColour(cr, kInk);
   Text(cr, m, ly, "Installed (fill in)");
   Font(cr, 8.5);
-  const char* fields[] = {"s along the rail (m)", "height (m)", "yaw from the wall (\u00b0)",
-                          "pitch (\u00b0)", "roll (\u00b0)", "date / initials"};
+  const char* fields[] = {
+      "s along the rail (m)", "height (m)",    "yaw from the wall (\u00b0)",
+      "pitch (\u00b0)",       "roll (\u00b0)", "date / initials"};
   cairo_set_line_width(cr, 0.5);
   for (const char* f : fields) {
     ly += 8.0 * kPtPerMm;
@@ -1308,11 +1312,11 @@ void DrawCameraSheet(cairo_t* cr, const PlanData& d, size_t i, int page_no, int 
   Text(cr, right_x, top, "Where (top view)");
   Font(cr, 7.0);
   SetColour(cr, {0.25, 0.25, 0.25});
-  const std::vector<std::string> note =
-      Wrap(cr,
-           "Thick: the distance along the rail from the nearest corner. x: the aim point. "
-           "Lines: this camera's reduced-FOV footprints at the ROI heights.",
-           right_w);
+  const std::vector<std::string> note = Wrap(
+      cr,
+      "Thick: the distance along the rail from the nearest corner. x: the aim point. "
+      "Lines: this camera's reduced-FOV footprints at the ROI heights.",
+      right_w);
   const double note_h = 9.0 * note.size() + 2.0;
   const Rect plan{right_x, top + 3.0 * kPtPerMm, right_w,
                   bottom - note_h - (top + 3.0 * kPtPerMm)};

@@ -284,6 +284,11 @@ LayoutMetadata ReadMetadata(const Reader& r, const json& v, const std::string& p
                    close == std::string::npos ? what : what.substr(close + 2));
 }
 
+// Degrees for the file, rounded to 1e-9 deg (< 2e-11 rad): radians -> degrees
+// rarely gives round numbers back (30 deg comes out as 29.999999999999996).
+// Idempotent: a file read and written again is unchanged.
+double FileDegrees(double rad) { return std::round(RadToDeg(rad) * 1e9) / 1e9; }
+
 // nlohmann puts every array element on its own line; a position reads better as
 // [x, y, z] on one line. Only arrays of plain numbers are joined.
 std::string JoinNumberArrays(const std::string& text) {
@@ -432,14 +437,14 @@ std::string ToJson(const Layout& layout) {
     ojson cam;
     cam["id"] = c.id;
     cam["position"] = {c.position.x(), c.position.y(), c.position.z()};
-    cam["yaw_deg"] = RadToDeg(c.orientation.yaw);
-    cam["pitch_deg"] = RadToDeg(c.orientation.pitch);
-    cam["roll_deg"] = RadToDeg(c.orientation.roll);
+    cam["yaw_deg"] = FileDegrees(c.orientation.yaw);
+    cam["pitch_deg"] = FileDegrees(c.orientation.pitch);
+    cam["roll_deg"] = FileDegrees(c.orientation.roll);
     if (c.rail) {
       cam["rail"] = {{"id", c.rail->rail_id},
                      {"s", c.rail->state.s},
-                     {"pitch_deg", RadToDeg(c.rail->state.pitch)},
-                     {"yaw_offset_deg", RadToDeg(c.rail->state.yaw_offset)}};
+                     {"pitch_deg", FileDegrees(c.rail->state.pitch)},
+                     {"yaw_offset_deg", FileDegrees(c.rail->state.yaw_offset)}};
     }
     cameras.push_back(std::move(cam));
   }

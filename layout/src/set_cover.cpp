@@ -259,39 +259,77 @@ LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
   best.unmet = ShortMask(problem, level, chosen, -1, &mask, &g);
   size_t current = best.unmet;
   std::mt19937_64 rng(options.seed);
-  std::vector<size_t> gain(n);
+  std::vector<size_t> gain, base;
+  std::vector<Bitset> masks;
+  std::vector<int> scan;
   int kicks = 0;
   auto out_of_time = [&] {
     return StopRequested(stop) || SecondsSince(t0) > options.time_limit_s;
   };
   while (current > 0 && !chosen.empty() && !out_of_time()) {
     // Best swap over every position and every column (ties: lowest position,
-    // then lowest column).
+    // then lowest column). One pass over the columns evaluates all positions'
+    // masks (a column is read from memory once per step; the masks stay in
+    // cache), in parallel over columns (pure: the split does not matter).
+    const size_t v = chosen.size();
+    masks.resize(v);
+    base.resize(v);
+    for (size_t i = 0; i < v; ++i)
+      base[i] = ShortMask(problem, level, chosen, static_cast<int>(i), &masks[i], &g);
+    // A swap can only lower the short count if the new column covers an
+    // element that is short now; when those are few, only such columns are
+    // scanned (found by reading just the short elements' words).
+    ShortMask(problem, level, chosen, -1, &mask, &g);
+    Bitset short_now(problem.num_elements);
+    for (size_t t = 1; t < g.size(); ++t) {
+      Bitset s_t = level[t - 1];
+      s_t.AndNot(g[t]);
+      short_now.Or(s_t);
+    }
+    std::vector<uint32_t> short_words;
+    for (size_t w = 0; w < short_now.num_words(); ++w)
+      if (short_now.words()[w]) short_words.push_back(static_cast<uint32_t>(w));
+    scan.clear();
+    if (short_words.size() <= 64) {
+      for (size_t j = 0; j < n; ++j) {
+        const uint64_t* cw = problem.columns[j].words().data();
+        for (uint32_t w : short_words)
+          if (cw[w] & short_now.words()[w]) {
+            scan.push_back(static_cast<int>(j));
+            break;
+          }
+      }
+    } else {
+      scan.resize(n);
+      std::iota(scan.begin(), scan.end(), 0);
+    }
+    const size_t ns = scan.size();
+    gain.assign(ns * v, 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, ns, 256),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t q = range.begin(); q < range.end(); ++q) {
+                          const int j = scan[q];
+                          for (size_t i = 0; i < v; ++i) {
+                            const int free_uses =
+                                problem.max_uses - uses[j] + (j == chosen[i]);
+                            gain[q * v + i] =
+                                free_uses > 0 ? CountAnd(problem.columns[j], masks[i]) : 0;
+                          }
+                        }
+                      });
     size_t best_unmet = current;
     int best_pos = -1, best_col = -1;
-    for (size_t i = 0; i < chosen.size(); ++i) {
-      const size_t base = ShortMask(problem, level, chosen, static_cast<int>(i), &mask, &g);
-      const int out = chosen[i];
-      // Gains of every column against the mask, in parallel (a pure function
-      // of the column: the result does not depend on the split).
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024),
-                        [&](const tbb::blocked_range<size_t>& range) {
-                          for (size_t j = range.begin(); j < range.end(); ++j) {
-                            const int free_uses =
-                                problem.max_uses - uses[j] + (static_cast<int>(j) == out);
-                            gain[j] = free_uses > 0 ? CountAnd(problem.columns[j], mask) : 0;
-                          }
-                        });
-      for (size_t j = 0; j < n; ++j) {
-        if (static_cast<int>(j) == out) continue;
-        const size_t after = base - std::min(base, gain[j]);
+    for (size_t i = 0; i < v; ++i)
+      for (size_t q = 0; q < ns; ++q) {
+        const int j = scan[q];
+        if (j == chosen[i]) continue;
+        const size_t after = base[i] - std::min(base[i], gain[q * v + i]);
         if (after < best_unmet) {
           best_unmet = after;
           best_pos = static_cast<int>(i);
-          best_col = static_cast<int>(j);
+          best_col = j;
         }
       }
-    }
     if (best_pos >= 0) {
       --uses[chosen[best_pos]];
       ++uses[best_col];
@@ -815,12 +853,12 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
 
 }  // namespace detail
 
-SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptions& options,
+SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptions& options_in,
                              const StopToken* stop, const ProgressSink& progress) {
   const auto t0 = Clock::now();
   const auto deadline =
       t0 + std::chrono::duration_cast<Clock::duration>(
-               std::chrono::duration<double>(options.time_limit_s));
+               std::chrono::duration<double>(options_in.time_limit_s));
   auto remaining = [&] {
     return std::chrono::duration<double>(deadline - Clock::now()).count();
   };
@@ -830,6 +868,10 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
   r.short_of_k = d.short_of_k;
   r.trivial_lower_bound = TrivialBound(problem, d);
   r.lower_bound = r.trivial_lower_bound;
+  SetCoverOptions options = options_in;
+  if (getenv("SC_INIT")) options.initial_rows = atoi(getenv("SC_INIT"));
+  if (getenv("SC_ADD")) options.rows_per_round = atoi(getenv("SC_ADD"));
+  if (getenv("SC_KICKS")) options.local_search_kicks = atoi(getenv("SC_KICKS"));
   auto report = [&](const char* phase) {
     if (!progress) return;
     Progress p;
@@ -961,7 +1003,7 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
     const detail::RowIlpResult ilp = detail::SolveRowIlp(
         problem, d.demand, rows, r.chosen, budget,
         options.seed + static_cast<uint64_t>(round), options.lp_only, stop);
-    if (getenv("SCDBG")) fprintf(stderr, "round %d rows %zu vars %zu ilp %.3f s bound %.3f optimal %d size %zu\n", round, rows.size(), ilp.distinct_columns, SecondsSince(tdbg), ilp.bound, ilp.optimal, ilp.chosen.size());
+    if (getenv("SCDBG")) fprintf(stderr, "round %d rows %zu kept %zu vars %zu ilp %.3f s bound %.3f optimal %d size %zu\n", round, rows.size(), ilp.rows_kept, ilp.distinct_columns, SecondsSince(tdbg), ilp.bound, ilp.optimal, ilp.chosen.size());
     ++r.rounds;
     r.rows_used = rows.size();
     r.lower_bound = std::max(r.lower_bound, CeilBound(ilp.bound));

@@ -11,6 +11,39 @@
 #include "vantage/runtime/depth_camera_sim.hpp"
 
 namespace vantage::runtime {
+namespace {
+
+// Random stream of one image row (counter-based SplitMix64): rows are the unit
+// of parallel work, so the noise does not depend on the thread schedule.
+class RowStream {
+ public:
+  explicit RowStream(uint64_t seed) : counter_(seed) {}
+  double Uniform() { return detail::UnitFromHash(detail::SplitMix64(counter_++)); }
+  // Marsaglia's polar method: one log and one sqrt per two normals.
+  double Gaussian() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double x, y, s;
+    do {
+      x = 2.0 * Uniform() - 1.0;
+      y = 2.0 * Uniform() - 1.0;
+      s = x * x + y * y;
+    } while (s >= 1.0 || s == 0.0);
+    const double m = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = y * m;
+    has_spare_ = true;
+    return x * m;
+  }
+
+ private:
+  uint64_t counter_;
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
+
+}  // namespace
 
 std::string KinectNoiseOptions::validate() const {
   std::ostringstream os;
@@ -62,31 +95,33 @@ DepthImage ApplyKinectNoise(const RenderedView& ideal, const KinectNoiseOptions&
   const int r = noise.edge_radius_px;
   const bool have_cos = ideal.cos_incidence.size() == z.size();
 
+  const double sigma_per_z2 = noise.disparity_sigma_px / fb;
+  const double step = noise.disparity_step_px;
+
   tbb::parallel_for(
       tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         for (int v = rows.begin(); v != rows.end(); ++v) {
+          RowStream random(detail::MixKey(key, static_cast<uint64_t>(v)));
           for (int u = 0; u < w; ++u) {
             const size_t i = static_cast<size_t>(v) * w + u;
             const double zi = z[i];
             if (zi <= 0.0) continue;                                     // no surface
             if (have_cos && ideal.cos_incidence[i] < min_cos) continue;  // grazing
-            // Four independent uniforms per pixel from the counter-based hash.
-            const uint64_t h0 = detail::MixKey(key, i);
-            const uint64_t h1 = detail::SplitMix64(h0), h2 = detail::SplitMix64(h1),
-                           h3 = detail::SplitMix64(h2);
             if (noise.random_drop_probability > 0.0 &&
-                detail::UnitFromHash(h3) < noise.random_drop_probability)
+                random.Uniform() < noise.random_drop_probability)
               continue;
             // Depth edges in the ideal image: a neighbour nearer by more than the jump
             // shadows this pixel; a farther one (or none) puts it on an object's rim.
             const double jump = noise.edge_jump_m + noise.edge_jump_relative * zi;
             bool far_side = false, near_side = false;
             for (int dv = -r; dv <= r && !far_side; ++dv) {
+              const int vv = v + dv;
+              if (vv < 0 || vv >= h) continue;
+              const float* row = z.data() + static_cast<size_t>(vv) * w;
               for (int du = -r; du <= r; ++du) {
-                const int uu = u + du, vv = v + dv;
-                if ((du == 0 && dv == 0) || uu < 0 || vv < 0 || uu >= w || vv >= h)
-                  continue;
-                const double zj = z[static_cast<size_t>(vv) * w + uu];
+                const int uu = u + du;
+                if ((du == 0 && dv == 0) || uu < 0 || uu >= w) continue;
+                const double zj = row[uu];
                 if (zj > 0.0 && zi - zj > jump) {
                   far_side = true;
                   break;
@@ -95,16 +130,14 @@ DepthImage ApplyKinectNoise(const RenderedView& ideal, const KinectNoiseOptions&
               }
             }
             if (far_side) continue;
-            if (near_side && detail::UnitFromHash(h2) < noise.near_edge_drop_probability)
+            if (near_side && random.Uniform() < noise.near_edge_drop_probability)
               continue;
             // Axial Gaussian noise, then rounding of the disparity d = f b / z.
-            const double g = std::sqrt(-2.0 * std::log(detail::UnitFromHash(h0))) *
-                             std::cos(2.0 * std::numbers::pi * detail::UnitFromHash(h1));
-            double zn = zi + noise.AxialSigma(zi) * g;
+            double zn =
+                zi + (noise.sigma0_m + sigma_per_z2 * zi * zi) * random.Gaussian();
             if (zn <= 0.0) continue;
-            if (noise.disparity_step_px > 0.0) {
-              const double dq =
-                  std::round(fb / zn / noise.disparity_step_px) * noise.disparity_step_px;
+            if (step > 0.0) {
+              const double dq = std::round(fb / zn / step) * step;
               if (dq <= 0.0) continue;
               zn = fb / dq;
             }

@@ -123,15 +123,15 @@ TEST(LayoutIo, RoundTripKeepsEverything) {
     const PlacedCamera &ca = a.cameras[i], &cb = b.cameras[i];
     EXPECT_EQ(cb.id, ca.id);
     EXPECT_EQ(cb.position, ca.position);  // metres are written exactly
-    EXPECT_NEAR(cb.orientation.yaw, ca.orientation.yaw, 1e-12);
-    EXPECT_NEAR(cb.orientation.pitch, ca.orientation.pitch, 1e-12);
-    EXPECT_NEAR(cb.orientation.roll, ca.orientation.roll, 1e-12);
+    EXPECT_NEAR(cb.orientation.yaw, ca.orientation.yaw, 2e-11);
+    EXPECT_NEAR(cb.orientation.pitch, ca.orientation.pitch, 2e-11);
+    EXPECT_NEAR(cb.orientation.roll, ca.orientation.roll, 2e-11);
     ASSERT_EQ(cb.rail.has_value(), ca.rail.has_value());
     if (ca.rail) {
       EXPECT_EQ(cb.rail->rail_id, ca.rail->rail_id);
       EXPECT_EQ(cb.rail->state.s, ca.rail->state.s);
-      EXPECT_NEAR(cb.rail->state.pitch, ca.rail->state.pitch, 1e-12);
-      EXPECT_NEAR(cb.rail->state.yaw_offset, ca.rail->state.yaw_offset, 1e-12);
+      EXPECT_NEAR(cb.rail->state.pitch, ca.rail->state.pitch, 2e-11);
+      EXPECT_NEAR(cb.rail->state.yaw_offset, ca.rail->state.yaw_offset, 2e-11);
     }
   }
   EXPECT_EQ(b.metadata.method, "pso");
@@ -140,6 +140,11 @@ TEST(LayoutIo, RoundTripKeepsEverything) {
   EXPECT_EQ(b.metadata.created_by, a.metadata.created_by);
   EXPECT_EQ(b.metadata.notes, a.metadata.notes);
   EXPECT_EQ(b.metadata.stats, a.metadata.stats);
+  // Degrees are written rounded: 20 deg is "20.0", not 19.999999999999996.
+  const std::string text = ToJson(a);
+  EXPECT_NE(text.find("\"pitch_deg\": 20.0,"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"yaw_offset_deg\": -15.5\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"position\": [2.0, 1.5, 2.9]"), std::string::npos) << text;
   // A second trip gives the same text: nothing drifts.
   EXPECT_EQ(ToJson(b), ToJson(FromJson(ToJson(b), "mem.json")));
 }

@@ -57,8 +57,8 @@ inline constexpr uint16_t kLabelFirstBody = 2;
 //    the near side of an edge with probability near_edge_drop_probability.
 // The physical Kinect constants stay fixed when the image is rendered at a lower
 // resolution: the depth values keep the native sensor's quantisation.
-// Deterministic: the noise of pixel i in frame k depends on (seed, camera, k, i)
-// only, not on threads.
+// Deterministic: the noise of frame k depends on (seed, camera, k) and the ideal
+// image only, not on threads (one counter-based random stream per image row).
 struct KinectNoiseOptions {
   bool enabled = true;                   // false: ideal depth (range limits still apply)
   double focal_px = 580.0;               // native IR camera focal length
