@@ -78,7 +78,8 @@ int RunExport(const ExportArgs& a) {
   std::cerr << "wrote " << a.output << " (" << layout::ToString(*format) << ", "
             << layout.cameras.size() << " cameras"
             << (*format == layout::ExportFormat::kPdf
-                    ? ", " + std::to_string(layout.cameras.size() + 1) + " pages"
+                    ? ", " + std::to_string(layout.cameras.size() + 1) +
+                          (layout.cameras.empty() ? " page" : " pages")
                     : std::string())
             << ")\n";
   return kExitOk;

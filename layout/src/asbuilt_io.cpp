@@ -388,7 +388,13 @@ std::string AsBuiltToYaml(const AsBuilt& as_built, const std::string& header_com
   os << "cameras:\n";
   for (const AsBuiltCamera& c : as_built.cameras) {
     const geometry::YawPitchRoll ypr = c.orientation();
-    os << "  - id: " << c.id << "\n";
+    // Quoted, so ids like "7" or "a: b" stay text.
+    std::string id = "\"";
+    for (char ch : c.id) {
+      if (ch == '"' || ch == '\\') id += '\\';
+      id += ch;
+    }
+    os << "  - id: " << id << "\"\n";
     os << "    position: [" << c.position.x() << ", " << c.position.y() << ", "
        << c.position.z() << "]\n";
     os << "    yaw_pitch_roll_deg: [" << geometry::RadToDeg(ypr.yaw) << ", "

@@ -64,7 +64,8 @@ std::vector<Candidate> MakeCandidates(const geometry::Scene& scene,
                                       const CandidateGridOptions& options) {
   if (std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("candidate grid: " + e);
-  if (scene.rails.empty()) throw std::invalid_argument("candidate grid: the scene has no rails");
+  if (scene.rails.empty())
+    throw std::invalid_argument("candidate grid: the scene has no rails");
   const auto& b = scene.bounds;
   const std::vector<double> pitch =
       options.single_pitch
@@ -124,14 +125,14 @@ std::vector<coverage::Bitset> Chunked(size_t n, const StopToken* stop,
 
 }  // namespace
 
-std::vector<coverage::Bitset> CandidateVisibility(const coverage::CoverageEngine& engine,
-                                                  const std::vector<geometry::Pose>& poses,
-                                                  const StopToken* stop,
-                                                  const ProgressSink& progress) {
+std::vector<coverage::Bitset> CandidateVisibility(
+    const coverage::CoverageEngine& engine, const std::vector<geometry::Pose>& poses,
+    const StopToken* stop, const ProgressSink& progress) {
   return Chunked(poses.size(), stop, progress, 2048,
                  [&](size_t b, size_t e, std::vector<coverage::Bitset>* out) {
                    std::vector<geometry::Pose> part(poses.begin() + b, poses.begin() + e);
-                   for (auto& set : engine.VisibleMany(part)) out->push_back(std::move(set));
+                   for (auto& set : engine.VisibleMany(part))
+                     out->push_back(std::move(set));
                  });
 }
 

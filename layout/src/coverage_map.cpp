@@ -173,7 +173,8 @@ void DrawMeshFootprints(cairo_t* cr, const Canvas& cv, const geometry::Scene& sc
       const Eigen::Vector3f& a = mesh.vertices[t[0]];
       const Eigen::Vector3f& b = mesh.vertices[t[1]];
       const Eigen::Vector3f& c = mesh.vertices[t[2]];
-      const double lo = std::min({a.z(), b.z(), c.z()}), hi = std::max({a.z(), b.z(), c.z()});
+      const double lo = std::min({a.z(), b.z(), c.z()}),
+                   hi = std::max({a.z(), b.z(), c.z()});
       if (hi < z0 - half || lo > z1 + half) continue;
       Polygon(cr, cv, {{a.x(), a.y()}, {b.x(), b.y()}, {c.x(), c.y()}});
       cairo_fill_preserve(cr);

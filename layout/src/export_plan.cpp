@@ -1075,7 +1075,8 @@ double DrawSideView(cairo_t* cr, const PlanData& d, size_t i, Rect r) {
     cairo_move_to(cr, q.x(), q.y());
     cairo_line_to(cr, q.x(), q.y() + 3.0);
     cairo_stroke(cr);
-    Text(cr, q.x(), q.y() + 11.0, std::to_string(k) + (k == 0 ? " (wall)" : " m"),
+    Text(cr, q.x(), q.y() + 11.0,
+         std::to_string(k) + (k == 0 ? (mi.rail_id.empty() ? "" : " (wall)") : " m"),
          Align::kCentre);
   }
   // Camera body: a small box along the axis.

@@ -121,9 +121,9 @@ double AngleDiff(double a, double b) { return std::abs(geometry::WrapAngle(a - b
 
 struct SInterval {
   double lo, hi, mid;
-  double base_in;       // BaseYawAt(mid)
-  double base_var;      // sup |base(s) - base_in| over the interval's own points
-  double translation;   // m
+  double base_in;      // BaseYawAt(mid)
+  double base_var;     // sup |base(s) - base_in| over the interval's own points
+  double translation;  // m
 };
 
 std::vector<SInterval> SIntervals(const geometry::Rail& rail, double s_step) {
@@ -174,8 +174,8 @@ std::vector<SInterval> SIntervals(const geometry::Rail& rail, double s_step) {
       }
     for (double s : probes)
       iv.base_var = std::max(iv.base_var, AngleDiff(rail.BaseYawAt(s), iv.base_in));
-    iv.translation = std::max(PathLength3d(rail, iv.lo, iv.mid),
-                              PathLength3d(rail, iv.mid, iv.hi));
+    iv.translation =
+        std::max(PathLength3d(rail, iv.lo, iv.mid), PathLength3d(rail, iv.mid, iv.hi));
   }
   // Each cut point's own base yaw belongs to a neighbour that has the same
   // value; if none has it, the interval on its right (or the last one) counts
@@ -208,11 +208,13 @@ std::vector<StateCell> MakeStateCells(const geometry::Scene& scene,
                                       const StateCellOptions& options) {
   if (std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("state cells: " + e);
-  if (scene.rails.empty()) throw std::invalid_argument("state cells: the scene has no rails");
+  if (scene.rails.empty())
+    throw std::invalid_argument("state cells: the scene has no rails");
   const auto& b = scene.bounds;
   const auto pitch =
       Intervals(b.pitch_min, b.pitch_max, options.pitch_step_rad, options.single_pitch);
-  const auto yaw = Intervals(b.yaw_offset_min, b.yaw_offset_max, options.yaw_step_rad, false);
+  const auto yaw =
+      Intervals(b.yaw_offset_min, b.yaw_offset_max, options.yaw_step_rad, false);
   std::vector<StateCell> cells;
   for (size_t r = 0; r < scene.rails.size(); ++r) {
     for (const SInterval& iv : SIntervals(scene.rails[r], options.s_step_m)) {
@@ -229,7 +231,8 @@ std::vector<StateCell> MakeStateCells(const geometry::Scene& scene,
           c.centre = {iv.mid, 0.5 * (p_lo + p_hi), 0.5 * (y_lo + y_hi)};
           // Half widths measured from the computed centre (rounding-safe).
           const double dp = std::max(c.centre.pitch - p_lo, p_hi - c.centre.pitch);
-          const double dy = std::max(c.centre.yaw_offset - y_lo, y_hi - c.centre.yaw_offset);
+          const double dy =
+              std::max(c.centre.yaw_offset - y_lo, y_hi - c.centre.yaw_offset);
           c.yaw_bound_rad = iv.base_var + dy + 1e-12;
           c.pitch_bound_rad = dp + 1e-12;
           c.rotation_bound_rad = c.yaw_bound_rad + c.pitch_bound_rad;
@@ -338,50 +341,81 @@ double RoiScale(const coverage::RoiSamples& roi, const Eigen::Vector3d& o) {
   return m;
 }
 
-void RelaxedMaskWords(const RelaxedFov::Coeffs& c, const geometry::Pose& centre,
-                      const coverage::RoiSamples& roi, uint64_t* words, size_t num_words) {
-  const Eigen::Matrix3d rt = centre.linear().transpose();
-  const Eigen::Vector3d o = centre.translation();
+// Float constants of one relaxed test (RelaxedFov::Coeffs, camera R^T and O).
+struct KernelConsts {
   float m[3][3];
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) m[r][k] = static_cast<float>(rt(r, k));
-  const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()),
-              oz = static_cast<float>(o.z());
-  const float norm_lo = static_cast<float>(c.norm_lo), norm_hi = static_cast<float>(c.norm_hi);
-  const float x_lo = static_cast<float>(c.x_lo), x_hi = static_cast<float>(c.x_hi);
-  const float rtf = static_cast<float>(c.r_t), rho = static_cast<float>(c.rho_max);
+  float ox, oy, oz;
+  float norm_lo, norm_hi, x_lo, x_hi, r_t, rho;
   float pn[4][3], pt[4], ps[4];
-  for (int i = 0; i < 4; ++i) {
-    pn[i][0] = static_cast<float>(c.planes[i].nx);
-    pn[i][1] = static_cast<float>(c.planes[i].ny);
-    pn[i][2] = static_cast<float>(c.planes[i].nz);
-    pt[i] = static_cast<float>(c.planes[i].threshold);
-    ps[i] = static_cast<float>(c.planes[i].sin_w);
-  }
-  const bool norm_only = c.norm_only;
-  const float* xs = roi.x.data();
-  const float* ys = roi.y.data();
-  const float* zs = roi.z.data();
+  int norm_only;
+};
+
+// Branch-free so that the 64-point inner loop vectorises (no-math-errno: sqrt of
+// these sums of squares never needs errno); a clone per ISA is picked at load
+// time (same operations, so the same bits as long as no FMA is contracted:
+// the slack of FloatSlack covers that difference anyway).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx512f", "avx2", "default"), optimize("no-math-errno")))
+#endif
+void RelaxedKernel(const KernelConsts& k, const float* xs, const float* ys, const float* zs,
+                   size_t num_words, uint64_t* words) {
   for (size_t w = 0; w < num_words; ++w) {
-    uint64_t bits = 0;
+    unsigned char in[64];
+    const float* x = xs + 64 * w;
+    const float* y = ys + 64 * w;
+    const float* z = zs + 64 * w;
     for (int b = 0; b < 64; ++b) {
-      const size_t i = w * 64 + b;
-      const float dx = xs[i] - ox, dy = ys[i] - oy, dz = zs[i] - oz;
-      const float px = m[0][0] * dx + m[0][1] * dy + m[0][2] * dz;
-      const float py = m[1][0] * dx + m[1][1] * dy + m[1][2] * dz;
-      const float pz = m[2][0] * dx + m[2][1] * dy + m[2][2] * dz;
+      const float dx = x[b] - k.ox, dy = y[b] - k.oy, dz = z[b] - k.oz;
+      const float px = k.m[0][0] * dx + k.m[0][1] * dy + k.m[0][2] * dz;
+      const float py = k.m[1][0] * dx + k.m[1][1] * dy + k.m[1][2] * dz;
+      const float pz = k.m[2][0] * dx + k.m[2][1] * dy + k.m[2][2] * dz;
       const float norm = std::sqrt(px * px + py * py + pz * pz);
-      const float reach = std::min(norm + rtf, rho);
-      bool in = norm >= norm_lo && norm <= norm_hi;
-      if (!norm_only) {
-        in = in && px >= x_lo && px <= x_hi;
-        for (int k = 0; k < 4; ++k)
-          in = in && pn[k][0] * px + pn[k][1] * py + pn[k][2] * pz >= pt[k] - ps[k] * reach;
-      }
-      bits |= static_cast<uint64_t>(in) << b;
+      const float reach = std::min(norm + k.r_t, k.rho);
+      int ok = (norm >= k.norm_lo) & (norm <= k.norm_hi);
+      const int sides = (px >= k.x_lo) & (px <= k.x_hi) &
+                        (k.pn[0][0] * px + k.pn[0][1] * py + k.pn[0][2] * pz >=
+                         k.pt[0] - k.ps[0] * reach) &
+                        (k.pn[1][0] * px + k.pn[1][1] * py + k.pn[1][2] * pz >=
+                         k.pt[1] - k.ps[1] * reach) &
+                        (k.pn[2][0] * px + k.pn[2][1] * py + k.pn[2][2] * pz >=
+                         k.pt[2] - k.ps[2] * reach) &
+                        (k.pn[3][0] * px + k.pn[3][1] * py + k.pn[3][2] * pz >=
+                         k.pt[3] - k.ps[3] * reach);
+      ok &= sides | k.norm_only;
+      in[b] = static_cast<unsigned char>(ok);
     }
+    uint64_t bits = 0;
+    for (int b = 0; b < 64; ++b) bits |= static_cast<uint64_t>(in[b]) << b;
     words[w] = bits;
   }
+}
+
+void RelaxedMaskWords(const RelaxedFov::Coeffs& c, const geometry::Pose& centre,
+                      const coverage::RoiSamples& roi, uint64_t* words,
+                      size_t num_words) {
+  KernelConsts k;
+  const Eigen::Matrix3d rt = centre.linear().transpose();
+  const Eigen::Vector3d o = centre.translation();
+  for (int r = 0; r < 3; ++r)
+    for (int q = 0; q < 3; ++q) k.m[r][q] = static_cast<float>(rt(r, q));
+  k.ox = static_cast<float>(o.x());
+  k.oy = static_cast<float>(o.y());
+  k.oz = static_cast<float>(o.z());
+  k.norm_lo = static_cast<float>(c.norm_lo);
+  k.norm_hi = static_cast<float>(c.norm_hi);
+  k.x_lo = static_cast<float>(c.x_lo);
+  k.x_hi = static_cast<float>(c.x_hi);
+  k.r_t = static_cast<float>(c.r_t);
+  k.rho = static_cast<float>(c.rho_max);
+  for (int i = 0; i < 4; ++i) {
+    k.pn[i][0] = static_cast<float>(c.planes[i].nx);
+    k.pn[i][1] = static_cast<float>(c.planes[i].ny);
+    k.pn[i][2] = static_cast<float>(c.planes[i].nz);
+    k.pt[i] = static_cast<float>(c.planes[i].threshold);
+    k.ps[i] = static_cast<float>(c.planes[i].sin_w);
+  }
+  k.norm_only = c.norm_only ? 1 : 0;
+  RelaxedKernel(k, roi.x.data(), roi.y.data(), roi.z.data(), num_words, words);
 }
 
 }  // namespace
@@ -396,16 +430,17 @@ Bitset RelaxedVisible(const coverage::RoiSamples& roi, const geometry::FovLimits
   return out;
 }
 
-Bitset RelaxedFaceVisible(const coverage::FaceElements& el, const geometry::FovLimits& fov,
-                          double max_angle_rad, const geometry::Pose& centre,
-                          const PlaneWidening& w, double r_yaw, double r_t,
-                          coverage::FaceFovTest test) {
+Bitset RelaxedFaceVisible(const coverage::FaceElements& el,
+                          const geometry::FovLimits& fov, double max_angle_rad,
+                          const geometry::Pose& centre, const PlaneWidening& w,
+                          double r_yaw, double r_t, coverage::FaceFovTest test) {
   Bitset out(el.size());
   const size_t nd = el.psi.size();
   if (nd == 0) return out;
   const bool planar = test == coverage::FaceFovTest::kHorizontal;
   // FaceVisible works in double; a small slack covers its rounding.
-  const RelaxedFov relaxed(fov, planar ? PlaneWidening::Uniform(r_yaw) : w, r_t, planar, 1e-7);
+  const RelaxedFov relaxed(fov, planar ? PlaneWidening::Uniform(r_yaw) : w, r_t, planar,
+                           1e-7);
   const Eigen::Vector3d o = centre.translation();
   const Eigen::Matrix3d rt = centre.linear().transpose();
   const Eigen::Vector3d forward = centre.linear().col(0);
@@ -470,17 +505,20 @@ ContinuousBound ComputeContinuousBound(const geometry::Scene& scene,
                                        const BoundElements& elements,
                                        const std::vector<int>& demand,
                                        const ContinuousBoundOptions& options,
-                                       const StopToken* stop, const ProgressSink& progress) {
+                                       const StopToken* stop,
+                                       const ProgressSink& progress) {
   if (std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("continuous bound: " + e);
   if ((elements.roi == nullptr) == (elements.faces == nullptr))
-    throw std::invalid_argument("continuous bound: give either ROI points or face elements");
+    throw std::invalid_argument(
+        "continuous bound: give either ROI points or face elements");
   const auto t0 = Clock::now();
   ContinuousBound result;
   const size_t num_elements =
       elements.roi ? elements.roi->size() : elements.faces->size();
   if (demand.size() != num_elements)
-    throw std::invalid_argument("continuous bound: demand size does not match the elements");
+    throw std::invalid_argument(
+        "continuous bound: demand size does not match the elements");
 
   const std::vector<StateCell> cells = MakeStateCells(scene, options.cells);
   result.cells = cells.size();
@@ -514,20 +552,20 @@ ContinuousBound ComputeContinuousBound(const geometry::Scene& scene,
     if (stop && stop->stop_requested()) return result;
     const size_t end = std::min(cells.size(), begin + kChunk);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(begin, end),
-                        [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t i = r.begin(); i < r.end(); ++i) {
-                            const StateCell& c = cells[i];
-                            relaxed.columns[i] =
-                                elements.roi
-                                    ? RelaxedVisible(*elements.roi, fov, centres[i],
-                                                     widening[i], c.translation_bound_m)
-                                    : RelaxedFaceVisible(
-                                          *elements.faces, fov, elements.face_max_angle_rad,
-                                          centres[i], widening[i], c.yaw_bound_rad,
-                                          c.translation_bound_m, elements.face_test);
-                          }
-                        });
+      tbb::parallel_for(
+          tbb::blocked_range<size_t>(begin, end),
+          [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i < r.end(); ++i) {
+              const StateCell& c = cells[i];
+              relaxed.columns[i] =
+                  elements.roi ? RelaxedVisible(*elements.roi, fov, centres[i],
+                                                widening[i], c.translation_bound_m)
+                               : RelaxedFaceVisible(
+                                     *elements.faces, fov, elements.face_max_angle_rad,
+                                     centres[i], widening[i], c.yaw_bound_rad,
+                                     c.translation_bound_m, elements.face_test);
+            }
+          });
     });
     if (progress) {
       Progress p;
@@ -538,8 +576,11 @@ ContinuousBound ComputeContinuousBound(const geometry::Scene& scene,
     }
   }
 
-  const SetCoverResult cover = SolveSetCover(
-      relaxed, options.cover, stop, [&](const Progress& e) {
+  SetCoverOptions cover_options = options.cover;
+  if (options.known_upper_bound > 0)
+    cover_options.stop_at_lower_bound = options.known_upper_bound;
+  const SetCoverResult cover =
+      SolveSetCover(relaxed, cover_options, stop, [&](const Progress& e) {
         if (!progress) return;
         Progress p = e;
         p.phase = "bound";

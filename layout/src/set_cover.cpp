@@ -1,13 +1,13 @@
 #include "vantage/layout/set_cover.hpp"
 
+#include <malloc.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <CbcEventHandler.hpp>
 #include <CbcModel.hpp>
 #include <CoinPackedMatrix.hpp>
 #include <OsiClpSolverInterface.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
-#include <malloc.h>
 #include <algorithm>
 #include <bit>
 #include <chrono>
@@ -44,17 +44,20 @@ bool StopRequested(const StopToken* stop) { return stop && stop->stop_requested(
 #ifdef VANTAGE_SETCOVER_X86
 __attribute__((target_clones("popcnt", "default")))
 #endif
-size_t CountAndWordsScalar(const uint64_t* a, const uint64_t* b, size_t n) {
+size_t
+CountAndWordsScalar(const uint64_t* a, const uint64_t* b, size_t n) {
   size_t c = 0;
-  for (size_t i = 0; i < n; ++i) c += static_cast<size_t>(__builtin_popcountll(a[i] & b[i]));
+  for (size_t i = 0; i < n; ++i)
+    c += static_cast<size_t>(__builtin_popcountll(a[i] & b[i]));
   return c;
 }
 
 #ifdef VANTAGE_SETCOVER_X86
-__attribute__((target("avx512f,avx512vpopcntdq")))
-size_t CountAndWordsAvx512(const uint64_t* a, const uint64_t* b, size_t n) {
+__attribute__((target("avx512f,avx512vpopcntdq"))) size_t CountAndWordsAvx512(
+    const uint64_t* a, const uint64_t* b, size_t n) {
   size_t c = 0;
-  for (size_t i = 0; i < n; ++i) c += static_cast<size_t>(__builtin_popcountll(a[i] & b[i]));
+  for (size_t i = 0; i < n; ++i)
+    c += static_cast<size_t>(__builtin_popcountll(a[i] & b[i]));
   return c;
 }
 #endif
@@ -79,14 +82,11 @@ size_t CountAnd(const Bitset& a, const Bitset& b) {
   return CountAndWords(a.words().data(), b.words().data(), a.num_words());
 }
 
-
 // Tells CBC to stop at the next node when the caller asked to stop.
 class StopEventHandler : public CbcEventHandler {
  public:
   explicit StopEventHandler(const StopToken* stop) : stop_(stop) {}
-  CbcAction event(CbcEvent) override {
-    return StopRequested(stop_) ? stop : noAction;
-  }
+  CbcAction event(CbcEvent) override { return StopRequested(stop_) ? stop : noAction; }
   CbcEventHandler* clone() const override { return new StopEventHandler(*this); }
 
  private:
@@ -246,7 +246,8 @@ namespace detail {
 
 LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
                                   const std::vector<int>& demand, std::vector<int> chosen,
-                                  const LocalSearchOptions& options, const StopToken* stop) {
+                                  const LocalSearchOptions& options,
+                                  const StopToken* stop) {
   const auto t0 = Clock::now();
   const size_t n = problem.columns.size();
   const std::vector<Bitset> level = DemandLevels(problem.num_elements, demand);
@@ -305,18 +306,18 @@ LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
     }
     const size_t ns = scan.size();
     gain.assign(ns * v, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, ns, 256),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        for (size_t q = range.begin(); q < range.end(); ++q) {
-                          const int j = scan[q];
-                          for (size_t i = 0; i < v; ++i) {
-                            const int free_uses =
-                                problem.max_uses - uses[j] + (j == chosen[i]);
-                            gain[q * v + i] =
-                                free_uses > 0 ? CountAnd(problem.columns[j], masks[i]) : 0;
-                          }
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, ns, 256),
+        [&](const tbb::blocked_range<size_t>& range) {
+          for (size_t q = range.begin(); q < range.end(); ++q) {
+            const int j = scan[q];
+            for (size_t i = 0; i < v; ++i) {
+              const int free_uses = problem.max_uses - uses[j] + (j == chosen[i]);
+              gain[q * v + i] =
+                  free_uses > 0 ? CountAnd(problem.columns[j], masks[i]) : 0;
+            }
+          }
+        });
     size_t best_unmet = current;
     int best_pos = -1, best_col = -1;
     for (size_t i = 0; i < v; ++i)
@@ -438,9 +439,8 @@ std::string SetCoverProblem::validate() const {
   if (max_uses < 1) return "max_uses must be >= 1 (got " + std::to_string(max_uses) + ")";
   for (size_t j = 0; j < columns.size(); ++j)
     if (columns[j].size() != num_elements)
-      return "column " + std::to_string(j) + " has " +
-             std::to_string(columns[j].size()) + " bits, expected " +
-             std::to_string(num_elements);
+      return "column " + std::to_string(j) + " has " + std::to_string(columns[j].size()) +
+             " bits, expected " + std::to_string(num_elements);
   if (!demand.empty() && demand.size() != num_elements)
     return "demand has " + std::to_string(demand.size()) + " entries, expected " +
            std::to_string(num_elements);
@@ -530,7 +530,8 @@ int TrivialBound(const SetCoverProblem& problem, const CoverDemand& d) {
   for (int v : d.demand) total += static_cast<uint64_t>(v);
   if (total == 0) return 0;
   size_t largest = 0;
-  for (const Bitset& col : problem.columns) largest = std::max(largest, CountAnd(col, d.active));
+  for (const Bitset& col : problem.columns)
+    largest = std::max(largest, CountAnd(col, d.active));
   if (largest == 0) return 0;
   return static_cast<int>((total + largest - 1) / largest);
 }
@@ -604,10 +605,12 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
     }
     std::vector<size_t> pop(nr, 0);
     for (size_t i = 0; i < nr; ++i)
-      for (size_t w = 0; w < cw; ++w) pop[i] += static_cast<size_t>(std::popcount(cols[i * cw + w]));
+      for (size_t w = 0; w < cw; ++w)
+        pop[i] += static_cast<size_t>(std::popcount(cols[i * cw + w]));
     std::vector<size_t> order(nr);
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return pop[a] < pop[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return pop[a] < pop[b]; });
     std::vector<size_t> kept;
     for (size_t b : order) {
       const uint64_t* cb = &cols[b * cw];
@@ -775,7 +778,8 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
     out.optimal = true;
     const double* sol = solver.getColSolution();
     for (int v = 0; v < nv; ++v)
-      if (sol[v] > 1e-9) out.fractional.emplace_back(members[var_class[v]].front(), sol[v]);
+      if (sol[v] > 1e-9)
+        out.fractional.emplace_back(members[var_class[v]].front(), sol[v]);
     return out;
   } else {
     CbcModel model(solver);
@@ -805,8 +809,8 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
     out.bound = model.getBestPossibleObjValue();
     if (model.bestSolution() == nullptr) return out;
     out.solved = true;
-    out.optimal = model.isProvenOptimal() && !model.isSecondsLimitReached() &&
-                  !StopRequested(stop);
+    out.optimal =
+        model.isProvenOptimal() && !model.isSecondsLimitReached() && !StopRequested(stop);
     if (out.optimal) out.bound = std::max(out.bound, model.getObjValue());
     x.assign(model.bestSolution(), model.bestSolution() + nv);
   }
@@ -853,12 +857,12 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
 
 }  // namespace detail
 
-SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptions& options_in,
-                             const StopToken* stop, const ProgressSink& progress) {
+SetCoverResult SolveSetCover(const SetCoverProblem& problem,
+                             const SetCoverOptions& options_in, const StopToken* stop,
+                             const ProgressSink& progress) {
   const auto t0 = Clock::now();
-  const auto deadline =
-      t0 + std::chrono::duration_cast<Clock::duration>(
-               std::chrono::duration<double>(options_in.time_limit_s));
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(options_in.time_limit_s));
   auto remaining = [&] {
     return std::chrono::duration<double>(deadline - Clock::now()).count();
   };
@@ -904,7 +908,8 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
   };
 
   r.chosen = GreedyComplete(problem, d.demand, {});
-  if (r.chosen.empty() && d.active.any()) return finish(SetCoverResult::Status::kNoColumns);
+  if (r.chosen.empty() && d.active.any())
+    return finish(SetCoverResult::Status::kNoColumns);
   r.count = r.greedy_count = static_cast<int>(r.chosen.size());
   report("greedy");
   if (r.lower_bound >= r.count) return finish(SetCoverResult::Status::kOptimal);
@@ -922,7 +927,8 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
       size_t best_short = std::numeric_limits<size_t>::max();
       int drop = 0;
       for (size_t i = 0; i < r.chosen.size(); ++i) {
-        const size_t c = ShortMask(problem, level, r.chosen, static_cast<int>(i), &mask, &g);
+        const size_t c =
+            ShortMask(problem, level, r.chosen, static_cast<int>(i), &mask, &g);
         if (c < best_short) {
           best_short = c;
           drop = static_cast<int>(i);
@@ -932,7 +938,9 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
       start.erase(start.begin() + drop);
       const auto tls = Clock::now();
       const detail::LocalSearchResult ls = local_search(start, r.chosen.size());
-      if (getenv("SCDBG")) fprintf(stderr, "reduce to %zu: ls %.3f s unmet %zu swaps %d kicks %d\n", start.size(), SecondsSince(tls), ls.unmet, ls.swaps, ls.kicks);
+      if (getenv("SCDBG"))
+        fprintf(stderr, "reduce to %zu: ls %.3f s unmet %zu swaps %d kicks %d\n",
+                start.size(), SecondsSince(tls), ls.unmet, ls.swaps, ls.kicks);
       if (ls.unmet != 0) {
         hard_seed = UnmetElements(problem, d.demand, ls.chosen);
         break;
@@ -943,8 +951,9 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
   }
   if (r.lower_bound >= static_cast<int>(r.chosen.size()))
     return finish(SetCoverResult::Status::kOptimal);
-  if (!options.exact) return finish(StopRequested(stop) ? SetCoverResult::Status::kStopped
-                                                        : SetCoverResult::Status::kFeasible);
+  if (!options.exact)
+    return finish(StopRequested(stop) ? SetCoverResult::Status::kStopped
+                                      : SetCoverResult::Status::kFeasible);
 
   // Rows of the first ILP: the hardest elements (fewest covering columns) and a
   // seeded sample of the rest.
@@ -973,8 +982,8 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
     std::vector<size_t> rest;
     for (size_t e : active)
       if (!in_rows[e]) rest.push_back(e);
-    const size_t want =
-        std::min(rest.size(), options.initial_rows - std::min(options.initial_rows, rows.size()));
+    const size_t want = std::min(
+        rest.size(), options.initial_rows - std::min(options.initial_rows, rows.size()));
     for (size_t i = 0; i < want; ++i) {  // partial Fisher-Yates, deterministic
       const size_t pick = i + static_cast<size_t>(rng() % (rest.size() - i));
       std::swap(rest[i], rest[pick]);
@@ -1003,7 +1012,12 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
     const detail::RowIlpResult ilp = detail::SolveRowIlp(
         problem, d.demand, rows, r.chosen, budget,
         options.seed + static_cast<uint64_t>(round), options.lp_only, stop);
-    if (getenv("SCDBG")) fprintf(stderr, "round %d rows %zu kept %zu vars %zu ilp %.3f s bound %.3f optimal %d size %zu\n", round, rows.size(), ilp.rows_kept, ilp.distinct_columns, SecondsSince(tdbg), ilp.bound, ilp.optimal, ilp.chosen.size());
+    if (getenv("SCDBG"))
+      fprintf(stderr,
+              "round %d rows %zu kept %zu vars %zu ilp %.3f s bound %.3f optimal %d size "
+              "%zu\n",
+              round, rows.size(), ilp.rows_kept, ilp.distinct_columns, SecondsSince(tdbg),
+              ilp.bound, ilp.optimal, ilp.chosen.size());
     ++r.rounds;
     r.rows_used = rows.size();
     r.lower_bound = std::max(r.lower_bound, CeilBound(ilp.bound));
@@ -1011,6 +1025,8 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
     if (StopRequested(stop)) stopped = true;
     report(options.lp_only ? "lp" : "ilp");
     if (r.lower_bound >= static_cast<int>(r.chosen.size()) || !ilp.solved) break;
+    if (options.stop_at_lower_bound > 0 && r.lower_bound >= options.stop_at_lower_bound)
+      break;
     size_t added = 0;
     if (options.lp_only) {
       // The LP solution (class representatives) checked on every row: rows it
@@ -1043,7 +1059,9 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptio
                 : ilp.chosen;
         const auto tls = Clock::now();
         const detail::LocalSearchResult ls = local_search(start, 1000 + round);
-        if (getenv("SCDBG")) fprintf(stderr, "  ls from %zu: %.3f s unmet %zu swaps %d kicks %d\n", start.size(), SecondsSince(tls), ls.unmet, ls.swaps, ls.kicks);
+        if (getenv("SCDBG"))
+          fprintf(stderr, "  ls from %zu: %.3f s unmet %zu swaps %d kicks %d\n",
+                  start.size(), SecondsSince(tls), ls.unmet, ls.swaps, ls.kicks);
         if (ls.unmet == 0) {
           accept(ls.chosen);
           report("ilp");

@@ -53,12 +53,14 @@ std::string SetCoverPlanOptions::validate() const {
   return {};
 }
 
-PlanSummary PlanSetCover(const geometry::Scene& scene, const coverage::CoverageEngine& engine,
+PlanSummary PlanSetCover(const geometry::Scene& scene,
+                         const coverage::CoverageEngine& engine,
                          const SetCoverPlanOptions& options, const StopToken& stop,
                          const ProgressSink& progress) {
   if (std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("setcover options: " + e);
-  if (scene.rails.empty()) throw std::invalid_argument("setcover: the scene has no rails");
+  if (scene.rails.empty())
+    throw std::invalid_argument("setcover: the scene has no rails");
   const auto t0 = Clock::now();
   PlanSummary summary;
   summary.method = "setcover";
@@ -101,7 +103,8 @@ PlanSummary PlanSetCover(const geometry::Scene& scene, const coverage::CoverageE
                                ? options.face_direction_step_rad
                                : scene.requirements.face.direction_step_rad;
   const double face_angle = scene.requirements.face.max_angle_rad;
-  if (face) faces = coverage::MakeFaceElements(roi, face_step, scene.requirements.face.height_m);
+  if (face)
+    faces = coverage::MakeFaceElements(roi, face_step, scene.requirements.face.height_m);
   const size_t num_elements = face ? faces.size() : roi.size();
   summary.elements = num_elements;
   best_uncovered = num_elements;
@@ -149,11 +152,13 @@ PlanSummary PlanSetCover(const geometry::Scene& scene, const coverage::CoverageE
     ContinuousBoundOptions bo;
     bo.cells = options.cells;
     if (bo.cells.s_step_m <= 0.0) bo.cells.s_step_m = options.grid.s_step_m;
-    if (bo.cells.pitch_step_rad <= 0.0) bo.cells.pitch_step_rad = options.grid.pitch_step_rad;
+    if (bo.cells.pitch_step_rad <= 0.0)
+      bo.cells.pitch_step_rad = options.grid.pitch_step_rad;
     if (bo.cells.yaw_step_rad <= 0.0) bo.cells.yaw_step_rad = options.grid.yaw_step_rad;
     if (horizontal) bo.cells.single_pitch = true;
     bo.cover.seed = options.seed;
     bo.cover.time_limit_s = options.bound_time_limit_s;
+    bo.known_upper_bound = result.count;
     bo.threads = options.threads;
     BoundElements be;
     if (face) {
@@ -170,9 +175,9 @@ PlanSummary PlanSetCover(const geometry::Scene& scene, const coverage::CoverageE
       // Grid layouts are continuous layouts: the bound holds for the grid too.
       summary.lower_bound = std::max(summary.lower_bound, cb.bound);
       summary.notes.push_back(
-          "continuous bound over " + std::to_string(cb.cells) + " state cells (radii <= " +
-          Fixed(geometry::RadToDeg(cb.max_rotation_rad), 2) + " deg, " +
-          Fixed(cb.max_translation_m, 3) + " m); relaxed cover " +
+          "continuous bound over " + std::to_string(cb.cells) +
+          " state cells (radii <= " + Fixed(geometry::RadToDeg(cb.max_rotation_rad), 2) +
+          " deg, " + Fixed(cb.max_translation_m, 3) + " m); relaxed cover " +
           std::to_string(cb.relaxed_cover) + (cb.ilp_optimal ? " (optimal)" : ""));
     }
   }
@@ -189,7 +194,8 @@ PlanSummary PlanSetCover(const geometry::Scene& scene, const coverage::CoverageE
     geometry::Scene scene_k = scene;
     scene_k.requirements.k = k;
     const PlanSummary refined = RefineLayout(scene_k, engine, layout, ro, stop, report);
-    if (refined.uncovered == 0 && refined.layout.cameras.size() == layout.cameras.size() &&
+    if (refined.uncovered == 0 &&
+        refined.layout.cameras.size() == layout.cameras.size() &&
         (refined.status == PlanSummary::Status::kComplete ||
          refined.status == PlanSummary::Status::kStopped))
       layout = refined.layout;
@@ -202,8 +208,8 @@ PlanSummary PlanSetCover(const geometry::Scene& scene, const coverage::CoverageE
   std::vector<Bitset> visible;
   if (face) {
     for (const geometry::Pose& pose : layout_poses)
-      visible.push_back(coverage::FaceVisible(faces, pose, fov, face_angle, engine.occluder(),
-                                              options.face_test));
+      visible.push_back(coverage::FaceVisible(faces, pose, fov, face_angle,
+                                              engine.occluder(), options.face_test));
   } else {
     visible = engine.VisibleMany(layout_poses);
   }
@@ -245,12 +251,11 @@ PlanSummary PlanSetCover(const geometry::Scene& scene, const coverage::CoverageE
     summary.status = PlanSummary::Status::kComplete;
   }
   if (summary.uncoverable > 0)
-    summary.notes.push_back(std::to_string(summary.uncoverable) + " of " +
-                            std::to_string(num_elements) +
-                            (face ? " face elements" : " points") +
-                            " cannot be covered " + (k > 1 ? "k times " : "") +
-                            "from any candidate; coverage is over the other " +
-                            std::to_string(num_elements - summary.uncoverable));
+    summary.notes.push_back(
+        std::to_string(summary.uncoverable) + " of " + std::to_string(num_elements) +
+        (face ? " face elements" : " points") + " cannot be covered " +
+        (k > 1 ? "k times " : "") + "from any candidate; coverage is over the other " +
+        std::to_string(num_elements - summary.uncoverable));
   summary.seconds = SecondsSince(t0);
   return summary;
 }

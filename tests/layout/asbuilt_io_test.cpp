@@ -165,9 +165,11 @@ TEST(AsBuiltIo, JsonWithTabsAndRoundTrip) {
       "ab.json");
   ASSERT_EQ(a.cameras.size(), 1u);
   EXPECT_EQ(a.cameras[0].line, 3);
-  const AsBuilt back = ParseAsBuilt(AsBuiltToYaml(a, "made by a test"), "back.yaml");
+  AsBuilt odd = a;
+  odd.cameras[0].id = "7: \"x\" \\ #y";  // YAML-hostile id
+  const AsBuilt back = ParseAsBuilt(AsBuiltToYaml(odd, "made by a test"), "back.yaml");
   ASSERT_EQ(back.cameras.size(), 1u);
-  EXPECT_EQ(back.cameras[0].id, "c1");
+  EXPECT_EQ(back.cameras[0].id, odd.cameras[0].id);
   EXPECT_LT((back.cameras[0].position - a.cameras[0].position).norm(), 1e-9);
   EXPECT_LT((back.cameras[0].world_R_camera - a.cameras[0].world_R_camera)
                 .cwiseAbs()

@@ -267,6 +267,36 @@ TEST(CoverageMap, EveryCountGetsItsColour) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CoverageMap, MeshesInTheRoiHeightsAreShaded) {
+  geometry::Scene scene = StripScene();
+  // A "table top" at 1.1 m over x in [0.5, 1.5] (inside the ROI's 1.0-1.2 m) and a
+  // floor triangle at z = 0 under everything (below the ROI: not drawn).
+  geometry::TriangleMesh table;
+  table.vertices = {
+      {0.5f, 1.0f, 1.1f}, {1.5f, 1.0f, 1.1f}, {1.5f, 2.5f, 1.1f}, {0.5f, 2.5f, 1.1f}};
+  table.triangles = {{0, 1, 2}, {0, 2, 3}};
+  geometry::TriangleMesh floor;
+  floor.vertices = {{-5.0f, -5.0f, 0.0f}, {10.0f, -5.0f, 0.0f}, {0.0f, 10.0f, 0.0f}};
+  floor.triangles = {{0, 1, 2}};
+  scene.room.meshes = {table, floor};
+  const coverage::RoiSamples roi = coverage::SampleRoi(scene);
+  const std::vector<uint16_t> n(roi.size(), 1);
+  const auto dir = TempDir("vantage_heat_map_mesh");
+  const std::string path = (dir / "mesh.png").string();
+  MapFrame frame;
+  WriteHeatMap(path, scene, roi, n, Layout{}, {});
+  RenderHeatMap(ImageFormat::kPng, scene, roi, n, Layout{}, {}, &frame);
+  const Png png(path);
+  ASSERT_TRUE(png.ok());
+  const Eigen::Vector3d cell = HeatMapColour(1, 1, 1);
+  const Eigen::Vector3d shaded = 0.55 * Eigen::Vector3d::Constant(0.45) + 0.45 * cell;
+  EXPECT_TRUE(Matches(png.at(frame.Pixel({1.0, 1.7})), shaded));  // under the table
+  EXPECT_TRUE(Matches(png.at(frame.Pixel({2.5, 1.7})), cell));    // only the floor
+  const Rgb outside = png.at(frame.Pixel({2.5, 1.3}));            // floor, no ROI
+  EXPECT_EQ(outside.r + outside.g + outside.b, 3 * 255);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CoverageMap, FormatsByExtension) {
   EXPECT_EQ(ImageFormatForPath("a/b.PNG"), ImageFormat::kPng);
   EXPECT_EQ(ImageFormatForPath("b.svg"), ImageFormat::kSvg);

@@ -45,7 +45,8 @@ struct HeatMapOptions {
   int n_max = 0;          // top of the colour scale; 0 = the largest n in the map
   std::string title;      // first line of the caption; empty = none
   std::string subtitle;   // second line (e.g. the numbers); empty = none
-  bool draw_room = true;  // boxes and prisms of the room (meshes are not drawn)
+  bool draw_room = true;  // room boxes and prisms; mesh triangles within the ROI's
+                          // height range as a footprint
   bool draw_rails = true;
   std::string validate() const;  // empty = OK
 };

@@ -144,7 +144,16 @@ coverage::Bitset RelaxedFaceVisible(const coverage::FaceElements& elements,
 
 struct ContinuousBoundOptions {
   StateCellOptions cells;       // the cell grid (default: the candidate grid's steps)
-  SetCoverOptions cover;        // ILP of the relaxed cover (its time limit, seed)
+  // ILP of the relaxed cover (its time limit, seed). The bound needs no good
+  // relaxed cover, only its lower bound: the swap search is off by default.
+  SetCoverOptions cover = [] {
+    SetCoverOptions o;
+    o.local_search = false;
+    return o;
+  }();
+  // The best known layout size (e.g. the grid's count): the bound cannot
+  // exceed it, so its ILP stops there. 0 = unknown.
+  int known_upper_bound = 0;
   int threads = 0;              // TBB threads for the relaxed sets, 0 = all
   std::string validate() const;
 };

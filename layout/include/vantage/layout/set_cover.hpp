@@ -71,6 +71,9 @@ struct SetCoverOptions {
   bool local_search = true;
   int local_search_kicks = 20;       // random kicks per search at a local minimum
   double local_search_time_s = 5.0;  // per search
+  // Stop as soon as the lower bound reaches this value (0 = never): for callers
+  // that only need the bound and know it cannot exceed this.
+  int stop_at_lower_bound = 0;
   std::string validate() const;      // empty = OK
 };
 
