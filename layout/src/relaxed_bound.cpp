@@ -350,15 +350,25 @@ struct KernelConsts {
   int norm_only;
 };
 
-// Branch-free so that the 64-point inner loop vectorises (no-math-errno: sqrt of
-// these sums of squares never needs errno); a clone per ISA is picked at load
-// time (same operations, so the same bits as long as no FMA is contracted:
-// the slack of FloatSlack covers that difference anyway).
+// Branch-free and without sqrt so that the 64-point inner loop vectorises; a
+// clone per ISA is picked at load time. With a = |p| + r_t, the side test
+// n.p >= t - s min(a, rho) is (n.p >= t - s rho) and (E >= -s |p|) with
+// E = n.p - t + s r_t, i.e. E >= 0 or s^2 |p|^2 >= E^2 (s >= 0); the |p| range
+// is tested on squares (norm_lo^2 only when norm_lo > 0). The slack of
+// FloatSlack covers the rounding of either form.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx512f", "avx2", "default"), optimize("no-math-errno")))
+__attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
 void RelaxedKernel(const KernelConsts& k, const float* xs, const float* ys, const float* zs,
                    size_t num_words, uint64_t* words) {
+  const float lo2 = k.norm_lo > 0.0f ? k.norm_lo * k.norm_lo : 0.0f;
+  const float hi2 = k.norm_hi * k.norm_hi;
+  float far_t[4], s2[4], srt[4];
+  for (int i = 0; i < 4; ++i) {
+    far_t[i] = k.pt[i] - k.ps[i] * k.rho;
+    s2[i] = k.ps[i] * k.ps[i];
+    srt[i] = k.ps[i] * k.r_t - k.pt[i];
+  }
   for (size_t w = 0; w < num_words; ++w) {
     unsigned char in[64];
     const float* x = xs + 64 * w;
@@ -369,18 +379,14 @@ void RelaxedKernel(const KernelConsts& k, const float* xs, const float* ys, cons
       const float px = k.m[0][0] * dx + k.m[0][1] * dy + k.m[0][2] * dz;
       const float py = k.m[1][0] * dx + k.m[1][1] * dy + k.m[1][2] * dz;
       const float pz = k.m[2][0] * dx + k.m[2][1] * dy + k.m[2][2] * dz;
-      const float norm = std::sqrt(px * px + py * py + pz * pz);
-      const float reach = std::min(norm + k.r_t, k.rho);
-      int ok = (norm >= k.norm_lo) & (norm <= k.norm_hi);
-      const int sides = (px >= k.x_lo) & (px <= k.x_hi) &
-                        (k.pn[0][0] * px + k.pn[0][1] * py + k.pn[0][2] * pz >=
-                         k.pt[0] - k.ps[0] * reach) &
-                        (k.pn[1][0] * px + k.pn[1][1] * py + k.pn[1][2] * pz >=
-                         k.pt[1] - k.ps[1] * reach) &
-                        (k.pn[2][0] * px + k.pn[2][1] * py + k.pn[2][2] * pz >=
-                         k.pt[2] - k.ps[2] * reach) &
-                        (k.pn[3][0] * px + k.pn[3][1] * py + k.pn[3][2] * pz >=
-                         k.pt[3] - k.ps[3] * reach);
+      const float n2 = px * px + py * py + pz * pz;
+      int ok = (n2 >= lo2) & (n2 <= hi2);
+      int sides = (px >= k.x_lo) & (px <= k.x_hi);
+      for (int i = 0; i < 4; ++i) {
+        const float np = k.pn[i][0] * px + k.pn[i][1] * py + k.pn[i][2] * pz;
+        const float e = np + srt[i];
+        sides &= (np >= far_t[i]) & ((e >= 0.0f) | (s2[i] * n2 >= e * e));
+      }
       ok &= sides | k.norm_only;
       in[b] = static_cast<unsigned char>(ok);
     }
