@@ -885,7 +885,9 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
     p.elapsed_s = SecondsSince(t0);
     progress(p);
   };
+  std::vector<size_t> rows;
   auto finish = [&](SetCoverResult::Status status) {
+    r.final_rows = rows;
     r.count = static_cast<int>(r.chosen.size());
     if (r.lower_bound >= r.count && status != SetCoverResult::Status::kNoColumns)
       status = SetCoverResult::Status::kOptimal;
@@ -963,20 +965,22 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
     return d.cover_count[a] < d.cover_count[b];
   });
   std::vector<char> in_rows(problem.num_elements, 0);
-  std::vector<size_t> rows;
   auto add_row = [&](size_t e) {
     if (in_rows[e]) return false;
     in_rows[e] = 1;
     rows.push_back(e);
     return true;
   };
+  for (size_t e : options.row_hint)
+    if (e < problem.num_elements && d.active.Test(e)) add_row(e);
   std::stable_sort(hard_seed.begin(), hard_seed.end(), [&](size_t a, size_t b) {
     return d.cover_count[a] < d.cover_count[b];
   });
   for (size_t i = 0; i < hard_seed.size() && rows.size() < options.initial_rows / 2; ++i)
     add_row(hard_seed[i]);
-  const size_t hard = std::min(active.size(), (options.initial_rows + 1) / 2);
-  for (size_t i = 0; i < hard; ++i) add_row(by_hardness[i]);
+  for (size_t i = 0; i < by_hardness.size() && rows.size() < (options.initial_rows + 1) / 2;
+       ++i)
+    add_row(by_hardness[i]);
   {
     std::mt19937_64 rng(options.seed);
     std::vector<size_t> rest;

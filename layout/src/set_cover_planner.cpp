@@ -159,6 +159,9 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     bo.cover.seed = options.seed;
     bo.cover.time_limit_s = options.bound_time_limit_s;
     bo.known_upper_bound = result.count;
+    // The rows that pinned down the grid optimum are good rows for the
+    // relaxed cover too (same elements, larger sets).
+    bo.cover.row_hint = result.final_rows;
     bo.threads = options.threads;
     BoundElements be;
     if (face) {

@@ -66,6 +66,8 @@ Bounds3 RoiBounds(const geometry::Scene& scene) {
 struct World {
   geometry::Room room;
   double ceiling_z = 3.0;
+  Eigen::Vector2d inner_min = Eigen::Vector2d::Zero();  // enclosure walls (inside)
+  Eigen::Vector2d inner_max = Eigen::Vector2d::Zero();
   Bounds3 roi;
 };
 
@@ -80,9 +82,9 @@ World MakeWorld(const geometry::Scene& scene) {
   for (const Eigen::Vector3f& v : mesh.vertices) all.Add(v.cast<double>());
   const double clear = 0.3;
   w.ceiling_z = std::max(all.max.z(), 2.0) + clear;
-  AddEnclosure(all.min.head<2>() - Eigen::Vector2d::Constant(clear),
-               all.max.head<2>() + Eigen::Vector2d::Constant(clear), 0.0, w.ceiling_z,
-               &w.room);
+  w.inner_min = all.min.head<2>() - Eigen::Vector2d::Constant(clear);
+  w.inner_max = all.max.head<2>() + Eigen::Vector2d::Constant(clear);
+  AddEnclosure(w.inner_min, w.inner_max, 0.0, w.ceiling_z, &w.room);
   return w;
 }
 
@@ -295,9 +297,12 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   lp.weight = GoalLowPass::WeightForRate(lp.weight, options.low_pass_reference_hz,
                                          options.control_rate_hz);
   GoalLowPass low_pass(lp);
-  Geofence fence =
-      Geofence::FromBox({world.roi.min.x(), world.roi.min.y(), 0.0},
-                        {world.roi.max.x(), world.roi.max.y(), world.ceiling_z});
+  // The geofence is the simulated room (enclosure walls, floor, ceiling); the
+  // safety margin keeps the goal 0.3 m off them. The ROI is not a fence: the
+  // paper's path puts goals on its boundary (centre stand facing -pi).
+  const Geofence fence = Geofence::FromBox({world.inner_min.x(), world.inner_min.y(), 0.0},
+                                           {world.inner_max.x(), world.inner_max.y(),
+                                            world.ceiling_z});
   Safety safety(options.safety, fence);
   Controller controller(options.controller);
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -327,6 +328,66 @@ TEST(QuadrotorDetectorOptions, Validate) {
   o.warmup_frames = 0;
   EXPECT_THROW(QuadrotorDetector{o}, std::invalid_argument);
 }
+
+// ---- accuracy table (docs/runtime.md) --------------------------------------------
+
+// The lab camera, the quadrotor on a 0.3 m grid over the area at 1.4-2.4 m
+// (positions inside 8 % of the image border), yaw varying; one frame each.
+void QuadrotorGridTable(int width) {
+  std::printf(
+      "\n| image | noise | cases | detected | mean error (m) | max error (m) |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (bool noise : {false, true}) {
+    Lab lab(width, noise);
+    QuadrotorDetectorOptions options;
+    options.warmup_frames = 10;
+    QuadrotorDetector detector(options);
+    int64_t frames = 0;
+    lab.Run(&detector, Empty, 10, &frames);
+    const auto& k = lab.camera.intrinsics;
+    int cases = 0, found = 0;
+    double sum = 0.0, max = 0.0;
+    for (double x = 0.6; x <= 2.41; x += 0.3) {
+      for (double y = 1.0; y <= 3.31; y += 0.3) {
+        for (double z = 1.4; z <= 2.41; z += 0.25) {
+          const Eigen::Vector3d spot(x, y, z);
+          const Eigen::Vector3d p_optical =
+              geometry::CameraRotationFromOptical().transpose() *
+              (lab.camera.world_T_camera.inverse() * spot);
+          const Eigen::Vector2d uv = geometry::Project(k, p_optical);
+          if (uv.x() < 0.08 * k.width || uv.x() > 0.92 * k.width ||
+              uv.y() < 0.08 * k.height || uv.y() > 0.92 * k.height)
+            continue;
+          ++cases;
+          const auto d = lab.Run(
+              &detector,
+              [&](double) {
+                DynamicScene s;
+                AddQuadrotor(QuadrotorAt(spot, 3.0 * x), {}, 0, &s);
+                return s;
+              },
+              1, &frames);
+          if (d.size() != 1) continue;
+          ++found;
+          const double e = (d[0].position_world - spot).norm();
+          sum += e;
+          max = std::max(max, e);
+        }
+      }
+    }
+    std::printf("| %d x %d | %s | %d | %d | %.3f | %.3f |\n", k.width, k.height,
+                noise ? "on" : "off", cases, found, sum / found, max);
+    EXPECT_GT(cases, 150);
+    EXPECT_GE(found, noise ? cases - 3 : cases);
+    EXPECT_LT(sum / found, noise ? 0.02 : 0.015);
+    EXPECT_LT(max, noise ? 0.05 : 0.025);
+  }
+}
+
+TEST(QuadrotorDetectorAccuracy, GridTable320) { QuadrotorGridTable(320); }
+
+// At 640 x 480 (slower; --gtest_also_run_disabled_tests).
+TEST(QuadrotorDetectorAccuracy, DISABLED_GridTable640) { QuadrotorGridTable(640); }
 
 }  // namespace
 }  // namespace vantage::runtime

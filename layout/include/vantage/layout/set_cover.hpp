@@ -64,6 +64,9 @@ struct SetCoverOptions {
   uint64_t seed = 1;                 // row sample and CBC's random seed
   size_t initial_rows = 200;         // rows of the first ILP (hardest + sampled)
   size_t rows_per_round = 100;       // uncovered rows added per round (at most)
+  // Rows to start from (e.g. those another ILP on the same elements ended
+  // with); filled up to initial_rows with hard and sampled ones.
+  std::vector<size_t> row_hint;
   int max_rounds = 200;              // lazy row-generation rounds
   bool lp_only = false;              // solve LP relaxations only (bound, no ILP)
   // Swap local search (detail::SwapLocalSearch): shrinks greedy's cover
@@ -96,6 +99,7 @@ struct SetCoverResult {
   size_t uncoverable = 0;        // required elements no column covers
   size_t short_of_k = 0;         // required elements that cannot reach k
   size_t rows_used = 0;          // rows of the last ILP
+  std::vector<size_t> final_rows;  // the row set the ILP ended with (ascending)
   int rounds = 0;                // ILP rounds solved
   bool time_limited = false;     // a limit cut a solve short (timing-dependent)
   double seconds = 0.0;

@@ -134,7 +134,7 @@ enum class FacingMethod {
   // because only the camera-facing half is seen: badly for round torsos.
   kPca,
   // Visible depth profile completed by central symmetry, arc-length weighted,
-  // moments about the silhouette midpoint (see person_detector.cpp).
+  // moments about the fitted head centre (see person_detector.cpp).
   kProfile,
 };
 
@@ -197,7 +197,8 @@ class PersonDetector : public Detector {
   // The full observation behind the last Detect() (nullopt: no person).
   const std::optional<PersonObservation>& last_observation() const { return last_; }
   // A facing prior (e.g. the fused track's yaw, or the walking direction) used
-  // to pick the sign of the next detections; overrides the own last yaw.
+  // to pick the sign of the next detections within prior_timeout_s of time_s;
+  // replaces the detector's own last yaw (later detections update it).
   void SetYawHint(double yaw, double time_s);
   bool warmed_up() const { return background_.frames() >= options_.warmup_frames; }
 

@@ -20,6 +20,10 @@
 //    Controller on the fused quadrotor track and the IMU yaw -> the model's
 //    command (zero-order hold);
 //  - the model is integrated up to every event time in steps <= 1 / physics rate.
+// The simulated room: the scene's solids plus a closed enclosure (floor at z = 0,
+// four walls and a ceiling 0.3 m clear of the ROI, the rails and the room's
+// solids), so that every depth ray ends on a surface; the safety geofence is
+// that enclosure's inside (minus SafetyOptions::geofence_margin_m).
 // Until the quadrotor's first confirmed track (at most `startup_grace_s`) the
 // craft holds level hover thrust open loop and the safety filter is not started
 // (its lost-quadrotor timer would otherwise run during detector start-up).
