@@ -14,9 +14,6 @@ endif()
 option(VANTAGE_NATIVE "Compile with -march=native (not portable)" OFF)
 option(VANTAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VANTAGE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
-# The layout optimisers, exports and the runtime are written but not yet verified
-# together on a clean build; they stay out of the default build until they are.
-option(VANTAGE_EXPERIMENTAL "Build the in-progress layout/runtime modules and verbs" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(VantageDependencies)

@@ -1,9 +1,3 @@
-if(NOT VANTAGE_EXPERIMENTAL)
-  # In progress (see VANTAGE_EXPERIMENTAL in the top-level CMakeLists.txt).
-  add_library(vantage_layout INTERFACE)
-  add_library(vantage::layout ALIAS vantage_layout)
-  return()
-endif()
 # The layout module: layout data and files, evaluation reports and heat maps.
 # Optimisers add their sources to this list.
 vantage_module(layout SOURCES

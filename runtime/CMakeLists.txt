@@ -1,9 +1,3 @@
-if(NOT VANTAGE_EXPERIMENTAL)
-  # In progress (see VANTAGE_EXPERIMENTAL in the top-level CMakeLists.txt).
-  add_library(vantage_runtime INTERFACE)
-  add_library(vantage::runtime ALIAS vantage_runtime)
-  return()
-endif()
 vantage_module(runtime SOURCES
   src/assignment.cpp
   src/controller.cpp

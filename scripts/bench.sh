@@ -96,6 +96,61 @@ section_paper_pso() {
   run_bench vantage_bench_layout --benchmark_filter='Evaluation'
 }
 
+# ---------------------------------------------------------------- simulate
+# Closed loop (`vantage simulate`) on the seed lab with the planned layout and
+# the paper's experiment path: the acceptance figures (fused head position and
+# yaw error, quadrotor vs thresholded goal) for both fusion modes on the same
+# seeds, and the speed (x real time per wall and per CPU second; detection of
+# one frame per camera + fusion + control per camera period).
+# Env: SIM_SEEDS (default "1 2 3"), SIM_ARGS (extra `vantage simulate` flags),
+#      SIM_LAYOUT (default $BUILD_DIR/seed-lab-layout.json, planned if missing),
+#      SIM_OUT (default $BUILD_DIR/bench-simulate). The two fusion modes run as
+#      two parallel processes.
+SECTIONS+=(simulate)
+section_simulate() {
+  ensure_built vantage
+  local vantage="$BUILD_DIR/cli/vantage"
+  local layout="${SIM_LAYOUT:-$BUILD_DIR/seed-lab-layout.json}"
+  if [ ! -f "$layout" ]; then
+    echo "planning $layout (vantage plan, ~2 min)"
+    "$vantage" plan examples/seed-lab/scene.yaml -o "$layout" --no-progress > /dev/null
+  fi
+  header "simulate (vantage simulate, seed lab, paper path, $layout)"
+  local out="${SIM_OUT:-$BUILD_DIR/bench-simulate}"
+  mkdir -p "$out"
+  echo "   args: ${SIM_ARGS:-(defaults)}; output: $out"
+  local f
+  for f in paper kalman; do
+    (
+      for seed in ${SIM_SEEDS:-1 2 3}; do
+        # shellcheck disable=SC2086
+        "$vantage" simulate examples/seed-lab/scene.yaml "$layout" --fusion "$f" \
+          --seed "$seed" -o "$out/$f-$seed" --no-progress ${SIM_ARGS:-} > "$out/$f-$seed.txt"
+      done
+    ) &
+  done
+  wait
+  python3 - "$out" <<'PY'
+import json, pathlib, sys
+out = pathlib.Path(sys.argv[1])
+print(f"{'run':<10} {'head m':>7} {'yaw rad':>7} {'quad m':>7} {'goal m (sd)':>13} "
+      f"{'goal rad (sd)':>14} {'min cams p/q':>12} {'no cam s p/q':>12} {'idsw':>5} "
+      f"{'x rt':>5} {'x cpu':>5} {'ms/period':>9}")
+for d in sorted(p for p in out.iterdir() if (p / "metrics.json").exists()):
+    m = json.loads((d / "metrics.json").read_text())
+    t = json.loads((d / "timing.json").read_text())
+    p, q, g = m["person"], m["quadrotor"], m["quadrotor_vs_goal"]
+    print(f"{d.name:<10} {p['head_position_error_m']['mean']:7.3f} "
+          f"{p['yaw_error_rad']['mean']:7.3f} {q['position_error_m']['mean']:7.3f} "
+          f"{g['position_error_m']['mean']:6.3f} ({g['position_error_m']['sd']:.3f}) "
+          f"{g['yaw_error_rad']['mean']:6.3f} ({g['yaw_error_rad']['sd']:.3f}) "
+          f"{p['cameras_fov']['min']:>6}/{q['cameras_fov']['min']:<5} "
+          f"{p['cameras_detecting']['time_none_s']:>5.2f}/{q['cameras_detecting']['time_none_s']:<6.2f} "
+          f"{p['id_switches'] + q['id_switches']:>5} {t['realtime_factor']:5.2f} "
+          f"{t['cpu_realtime_factor']:5.2f} {t['pipeline_ms_per_period']:9.2f}")
+PY
+}
+
 # ---------------------------------------------------------------- main
 selected=("$@")
 [ ${#selected[@]} -gt 0 ] || selected=("${SECTIONS[@]}")

@@ -22,13 +22,11 @@ int main(int argc, char** argv) {
   // Each verb is one file; add new ones here.
   std::vector<Verb> verbs;
   verbs.push_back(AddValidateVerb(app));
-#ifdef VANTAGE_EXPERIMENTAL  // in progress: see VANTAGE_EXPERIMENTAL in CMakeLists.txt
   verbs.push_back(AddCheckVerb(app));
   verbs.push_back(AddExportVerb(app));
   verbs.push_back(AddVerifyVerb(app));
   verbs.push_back(AddPlanVerb(app));
   verbs.push_back(AddSimulateVerb(app));
-#endif
 
   try {
     app.parse(argc, argv);

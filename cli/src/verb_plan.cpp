@@ -45,7 +45,10 @@ struct PlanArgs {
   bool no_refine = false;
   bool no_bound = false;
   double ilp_time_limit_s = 60.0;
-  double bound_time_limit_s = 30.0;
+  double bound_time_limit_s = 5.0;
+  double bound_s_step_m = 0.0;  // 0 = the grid's steps
+  double bound_pitch_step_deg = 0.0;
+  double bound_yaw_step_deg = 0.0;
   int threads = 0;
   bool progress = false;     // force the progress line even when not a terminal
   bool no_progress = false;
@@ -224,6 +227,9 @@ int RunPlan(const PlanArgs& a) {
     o.seed = a.seed;
     o.ilp_time_limit_s = a.ilp_time_limit_s;
     o.bound_time_limit_s = a.bound_time_limit_s;
+    o.cells.s_step_m = a.bound_s_step_m;
+    o.cells.pitch_step_rad = DegToRad(a.bound_pitch_step_deg);
+    o.cells.yaw_step_rad = DegToRad(a.bound_yaw_step_deg);
     o.continuous_bound = !a.no_bound;
     o.refine = !a.no_refine;
     o.threads = a.threads;
@@ -294,7 +300,16 @@ Verb AddPlanVerb(CLI::App& app) {
                   "budget of the grid ILP, s (60)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--bound-time-limit", a->bound_time_limit_s,
-                  "budget of the continuous bound's ILP, s (30)")
+                  "budget of the continuous bound's ILP, s (5)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--bound-s-step", a->bound_s_step_m,
+                  "state cells of the continuous bound: s step, m (default: --s-step)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--bound-pitch-step", a->bound_pitch_step_deg,
+                  "state cells of the continuous bound: pitch step, deg (default: --pitch-step)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--bound-yaw-step", a->bound_yaw_step_deg,
+                  "state cells of the continuous bound: yaw step, deg (default: --yaw-step)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);

@@ -244,6 +244,144 @@ size_t ShortMask(const SetCoverProblem& problem, const std::vector<Bitset>& leve
 
 namespace detail {
 
+// Row-weighting swap search at a fixed number of columns (after Gao, Weise and
+// Li's RWLS for unicost set cover): every iteration removes the column whose
+// loss (weights of the elements it would leave short) is smallest, then adds,
+// among the columns covering a random short element, the one whose gain
+// (weights of short elements it covers) is largest; the weights of the elements
+// still short then grow by one, which steers the search out of local minima.
+// The column just added is not removed next, the one just removed is not
+// re-added at once; ties go to the column touched longest ago, then the lowest
+// index. Returns the state with the fewest short elements (sorted).
+LocalSearchResult WeightedSwapSearch(const SetCoverProblem& problem,
+                                     const std::vector<int>& demand, std::vector<int> chosen,
+                                     const LocalSearchOptions& options, double time_limit_s,
+                                     const StopToken* stop) {
+  const auto t0 = Clock::now();
+  const size_t m = problem.num_elements;
+  const size_t n = problem.columns.size();
+  std::vector<int> count(m, 0), weight(m, 1), uses(n, 0);
+  std::vector<int64_t> stamp(n, -1);
+  // Short elements: a list with positions for O(1) insert/erase.
+  std::vector<uint32_t> short_list;
+  std::vector<int32_t> short_pos(m, -1);
+  auto mark = [&](size_t e) {
+    const bool is_short = count[e] < demand[e];
+    if (is_short && short_pos[e] < 0) {
+      short_pos[e] = static_cast<int32_t>(short_list.size());
+      short_list.push_back(static_cast<uint32_t>(e));
+    } else if (!is_short && short_pos[e] >= 0) {
+      const uint32_t last = short_list.back();
+      short_list[short_pos[e]] = last;
+      short_pos[last] = short_pos[e];
+      short_list.pop_back();
+      short_pos[e] = -1;
+    }
+  };
+  auto for_bits = [&](int j, auto&& f) {
+    const auto& words = problem.columns[j].words();
+    for (size_t w = 0; w < words.size(); ++w) {
+      uint64_t bits = words[w];
+      while (bits) {
+        f(w * 64 + static_cast<size_t>(std::countr_zero(bits)));
+        bits &= bits - 1;
+      }
+    }
+  };
+  for (int j : chosen) {
+    ++uses[j];
+    for_bits(j, [&](size_t e) { ++count[e]; });
+  }
+  for (size_t e = 0; e < m; ++e) mark(e);
+  LocalSearchResult best;
+  best.chosen = chosen;
+  best.unmet = short_list.size();
+  std::mt19937_64 rng(options.seed ^ 0x5DEECE66Dull);
+  int last_added = -1, last_removed = -1;
+  std::vector<int> candidates;
+  std::vector<uint64_t> short_bits(coverage::Bitset::WordsFor(m), 0);
+  std::vector<uint32_t> short_words;
+  for (int64_t it = 0; it < options.max_iterations && !short_list.empty(); ++it) {
+    if ((it & 63) == 0 &&
+        (StopRequested(stop) || SecondsSince(t0) > time_limit_s))
+      break;
+    // Remove: smallest weighted loss.
+    int out = -1;
+    int64_t out_loss = 0;
+    for (size_t i = 0; i < chosen.size(); ++i) {
+      const int j = chosen[i];
+      if (j == last_added && chosen.size() > 1) continue;
+      int64_t loss = 0;
+      for_bits(j, [&](size_t e) {
+        if (demand[e] > 0 && count[e] <= demand[e]) loss += weight[e];
+      });
+      if (out < 0 || loss < out_loss ||
+          (loss == out_loss && stamp[j] < stamp[chosen[out]])) {
+        out = static_cast<int>(i);
+        out_loss = loss;
+      }
+    }
+    const int removed = chosen[out];
+    --uses[removed];
+    for_bits(removed, [&](size_t e) {
+      --count[e];
+      mark(e);
+    });
+    stamp[removed] = it;
+    // Add: among the columns covering a random short element, largest gain.
+    const size_t e0 = short_list[rng() % short_list.size()];
+    candidates.clear();
+    for (size_t j = 0; j < n; ++j)
+      if (problem.columns[j].Test(e0) && uses[j] < problem.max_uses &&
+          static_cast<int>(j) != removed)
+        candidates.push_back(static_cast<int>(j));
+    if (candidates.empty()) candidates.push_back(removed);  // nothing else covers e0
+    // Gains over the words that hold short elements only (they cluster where
+    // the removed column was the only one looking).
+    short_words.clear();
+    std::fill(short_bits.begin(), short_bits.end(), 0);
+    for (uint32_t e : short_list) short_bits[e >> 6] |= uint64_t{1} << (e & 63);
+    for (size_t w = 0; w < short_bits.size(); ++w)
+      if (short_bits[w]) short_words.push_back(static_cast<uint32_t>(w));
+    int in = -1;
+    int64_t in_gain = -1;
+    for (int j : candidates) {
+      int64_t gain = 0;
+      const uint64_t* cw = problem.columns[j].words().data();
+      for (uint32_t w : short_words) {
+        uint64_t bits = cw[w] & short_bits[w];
+        while (bits) {
+          gain += weight[w * 64 + static_cast<size_t>(std::countr_zero(bits))];
+          bits &= bits - 1;
+        }
+      }
+      if (gain > in_gain || (gain == in_gain && stamp[j] < stamp[in])) {
+        in = j;
+        in_gain = gain;
+      }
+    }
+    chosen[out] = in;
+    ++uses[in];
+    for_bits(in, [&](size_t e) {
+      ++count[e];
+      mark(e);
+    });
+    stamp[in] = it;
+    last_added = in;
+    last_removed = removed;
+    ++best.swaps;
+    for (uint32_t e : short_list) ++weight[e];
+    if (short_list.size() < best.unmet) {
+      best.unmet = short_list.size();
+      best.chosen = chosen;
+    }
+  }
+  (void)last_removed;
+  best.kicks = static_cast<int>(best.swaps);
+  std::sort(best.chosen.begin(), best.chosen.end());
+  return best;
+}
+
 LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
                                   const std::vector<int>& demand, std::vector<int> chosen,
                                   const LocalSearchOptions& options,
@@ -259,7 +397,6 @@ LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
   best.chosen = chosen;
   best.unmet = ShortMask(problem, level, chosen, -1, &mask, &g);
   size_t current = best.unmet;
-  std::mt19937_64 rng(options.seed);
   std::vector<size_t> gain, base;
   std::vector<Bitset> masks;
   std::vector<int> scan;
@@ -267,7 +404,8 @@ LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
   auto out_of_time = [&] {
     return StopRequested(stop) || SecondsSince(t0) > options.time_limit_s;
   };
-  while (current > 0 && !chosen.empty() && !out_of_time()) {
+  for (;;) {
+    if (current == 0 || chosen.empty() || out_of_time()) break;
     // Best swap over every position and every column (ties: lowest position,
     // then lowest column). One pass over the columns evaluates all positions'
     // masks (a column is read from memory once per step; the masks stay in
@@ -343,25 +481,17 @@ LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
       }
       continue;
     }
-    // Local minimum: kick one random position to a random column that covers
-    // a short element, then descend again (the best state is kept).
-    if (kicks >= options.max_kicks) break;
-    ++kicks;
-    ShortMask(problem, level, chosen, -1, &mask, &g);
-    std::vector<int> helpful;
-    for (size_t j = 0; j < n; ++j)
-      if (uses[j] < problem.max_uses && CountAnd(problem.columns[j], mask) > 0)
-        helpful.push_back(static_cast<int>(j));
-    if (helpful.empty()) break;
-    const size_t pos = static_cast<size_t>(rng() % chosen.size());
-    const int col = helpful[rng() % helpful.size()];
-    --uses[chosen[pos]];
-    ++uses[col];
-    chosen[pos] = col;
-    current = ShortMask(problem, level, chosen, -1, &mask, &g);
-    if (current < best.unmet) {
-      best.unmet = current;
-      best.chosen = chosen;
+    break;  // a local minimum of the plain swap descent
+  }
+  // From the local minimum: the row-weighting search.
+  if (current > 0 && !chosen.empty() && options.max_iterations > 0 && !out_of_time()) {
+    LocalSearchResult w = WeightedSwapSearch(problem, demand, best.chosen, options,
+                                             options.time_limit_s - SecondsSince(t0), stop);
+    best.swaps += w.swaps;
+    kicks = w.kicks;
+    if (w.unmet < best.unmet) {
+      best.unmet = w.unmet;
+      best.chosen = std::move(w.chosen);
     }
   }
   best.kicks = kicks;
@@ -769,6 +899,7 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
                      row_ub.data());
   if (!lp_only)
     for (int v = 0; v < nv; ++v) solver.setInteger(v);
+
   std::vector<double> x;
   if (lp_only) {
     solver.initialSolve();
@@ -875,7 +1006,7 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
   SetCoverOptions options = options_in;
   if (getenv("SC_INIT")) options.initial_rows = atoi(getenv("SC_INIT"));
   if (getenv("SC_ADD")) options.rows_per_round = atoi(getenv("SC_ADD"));
-  if (getenv("SC_KICKS")) options.local_search_kicks = atoi(getenv("SC_KICKS"));
+  if (getenv("SC_ITERS")) options.local_search_iterations = atoi(getenv("SC_ITERS"));
   auto report = [&](const char* phase) {
     if (!progress) return;
     Progress p;
@@ -904,7 +1035,7 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
   auto local_search = [&](std::vector<int> start, uint64_t salt) {
     detail::LocalSearchOptions lo;
     lo.seed = options.seed * 0x9E3779B97F4A7C15ull + salt;
-    lo.max_kicks = options.local_search_kicks;
+    lo.max_iterations = options.local_search_iterations;
     lo.time_limit_s = std::max(0.0, std::min(options.local_search_time_s, remaining()));
     return detail::SwapLocalSearch(problem, d.demand, std::move(start), lo, stop);
   };

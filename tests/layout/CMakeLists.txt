@@ -1,6 +1,3 @@
-if(NOT VANTAGE_EXPERIMENTAL)
-  return()  # in progress, see VANTAGE_EXPERIMENTAL
-endif()
 # Tests of layout/: one <file>_test.cpp per layout/src/<file>.cpp.
 vantage_test(layout_tests
   SOURCES

@@ -1,6 +1,3 @@
-if(NOT VANTAGE_EXPERIMENTAL)
-  return()  # in progress, see VANTAGE_EXPERIMENTAL
-endif()
 vantage_test(runtime_tests
   SOURCES
     assignment_test.cpp

@@ -144,13 +144,10 @@ coverage::Bitset RelaxedFaceVisible(const coverage::FaceElements& elements,
 
 struct ContinuousBoundOptions {
   StateCellOptions cells;       // the cell grid (default: the candidate grid's steps)
-  // ILP of the relaxed cover (its time limit, seed). The bound needs no good
-  // relaxed cover, only its lower bound: the swap search is off by default.
-  SetCoverOptions cover = [] {
-    SetCoverOptions o;
-    o.local_search = false;
-    return o;
-  }();
+  // ILP of the relaxed cover (its time limit, seed). The swap search finds
+  // small relaxed covers, which end the ILP rounds as soon as the bound meets
+  // them.
+  SetCoverOptions cover;
   // The best known layout size (e.g. the grid's count): the bound cannot
   // exceed it, so its ILP stops there. 0 = unknown.
   int known_upper_bound = 0;

@@ -72,8 +72,8 @@ struct SetCoverOptions {
   // Swap local search (detail::SwapLocalSearch): shrinks greedy's cover
   // ("reduce and repair") and turns each ILP solution into a full cover.
   bool local_search = true;
-  int local_search_kicks = 20;       // random kicks per search at a local minimum
-  double local_search_time_s = 5.0;  // per search
+  int64_t local_search_iterations = 20000;  // row-weighting moves per search
+  double local_search_time_s = 1.0;          // per search
   // Stop as soon as the lower bound reaches this value (0 = never): for callers
   // that only need the bound and know it cannot exceed this.
   int stop_at_lower_bound = 0;
@@ -147,19 +147,20 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
 
 // Fixed-size local search: swaps one chosen column for any other while that
 // lowers the number of elements whose demand is unmet (best improvement, ties
-// to the lowest position and column); at a local minimum, up to max_kicks
-// seeded random kicks (a chosen column replaced by one covering a short
-// element). Returns the best state seen, sorted.
+// to the lowest position and column); from the local minimum, up to
+// max_iterations of a row-weighting swap search (elements that stay short gain
+// weight; seeded random choice of the short element to fix). Returns the best
+// state seen, sorted.
 struct LocalSearchOptions {
-  int max_kicks = 20;
+  int64_t max_iterations = 20000;  // row-weighting iterations
   uint64_t seed = 1;
   double time_limit_s = 10.0;
 };
 struct LocalSearchResult {
   std::vector<int> chosen;
   size_t unmet = 0;   // elements short of their demand
-  int swaps = 0;
-  int kicks = 0;
+  int swaps = 0;      // moves made (descent + weighted)
+  int kicks = 0;      // moves of the weighted phase
 };
 LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
                                   const std::vector<int>& demand, std::vector<int> chosen,
