@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -38,6 +39,7 @@ struct PlanArgs {
   double yaw_step_deg = 5.0;
   bool face = false;
   double face_step_deg = 0.0;  // 0 = the scene's
+  double face_goal_distance_m = 1.5;
   std::string face_test = "3d";
   int k = 0;
   std::string log_path;
@@ -50,7 +52,7 @@ struct PlanArgs {
   double bound_pitch_step_deg = 0.0;
   double bound_yaw_step_deg = 0.0;
   int threads = 0;
-  bool progress = false;     // force the progress line even when not a terminal
+  bool progress = false;  // force the progress line even when not a terminal
   bool no_progress = false;
 };
 
@@ -108,10 +110,12 @@ void PrintText(const layout::PlanSummary& s, const PlanArgs& a, bool face) {
     std::cout << "lower bound   none\n";
   }
   if (s.continuous_lower_bound > 0) {
-    std::cout << "cont. bound   " << s.continuous_lower_bound << " (any state on the rails)\n";
+    std::cout << "cont. bound   " << s.continuous_lower_bound
+              << " (any state on the rails)\n";
     std::cout << "cont. gap     " << (s.cameras - s.continuous_lower_bound) << "\n";
   }
-  std::cout << "elements      " << s.elements << (face ? " face elements" : " points") << "\n";
+  std::cout << "elements      " << s.elements << (face ? " face elements" : " points")
+            << "\n";
   std::cout << "uncovered     " << s.uncovered << " (exact re-check)\n";
   if (s.uncoverable > 0)
     std::cout << "uncoverable   " << s.uncoverable << " (no candidate can cover them)\n";
@@ -132,8 +136,8 @@ void PrintJson(const layout::PlanSummary& s, const PlanArgs& a, bool face) {
   out += Format("  \"lower_bound\": %d,\n", s.lower_bound);
   out += Format("  \"continuous_lower_bound\": %d,\n", s.continuous_lower_bound);
   out += Format("  \"gap\": %d,\n", s.lower_bound > 0 ? s.cameras - s.lower_bound : -1);
-  out += std::string("  \"optimal_for_grid\": ") + (s.optimal_for_grid ? "true" : "false") +
-         ",\n";
+  out += std::string("  \"optimal_for_grid\": ") +
+         (s.optimal_for_grid ? "true" : "false") + ",\n";
   out += Format("  \"elements\": %zu,\n", s.elements);
   out += Format("  \"uncovered\": %zu,\n", s.uncovered);
   out += Format("  \"uncoverable\": %zu,\n", s.uncoverable);
@@ -150,7 +154,7 @@ void PrintJson(const layout::PlanSummary& s, const PlanArgs& a, bool face) {
   std::cout << out;
 }
 
-// Appends progress events as JSON lines.
+// Appends progress events as JSON lines, one flushed line per event.
 class ProgressLog {
  public:
   explicit ProgressLog(const std::string& path) {
@@ -164,6 +168,7 @@ class ProgressLog {
           << ", \"uncovered\": " << p.uncovered << ", \"lower_bound\": " << p.lower_bound
           << ", \"fraction\": " << p.fraction << ", \"elapsed_s\": " << p.elapsed_s
           << "}\n";
+    file_.flush();  // readable while the run goes on (tail -f, a watching test)
   }
 
  private:
@@ -172,15 +177,16 @@ class ProgressLog {
 
 int RunPlan(const PlanArgs& a) {
   if (a.method != "setcover" && a.method != "paper")
-    throw geometry::InputError("", 0, "--method",
-                               "unknown method (got " + a.method +
-                                   ", expected setcover or paper)");
+    throw geometry::InputError(
+        "", 0, "--method",
+        "unknown method (got " + a.method + ", expected setcover or paper)");
   if (a.face_test != "3d" && a.face_test != "horizontal")
-    throw geometry::InputError("", 0, "--face-test",
-                               "unknown test (got " + a.face_test +
-                                   ", expected 3d or horizontal)");
+    throw geometry::InputError(
+        "", 0, "--face-test",
+        "unknown test (got " + a.face_test + ", expected 3d or horizontal)");
   if (a.method == "paper" && a.face)
-    throw geometry::InputError("", 0, "--face", "face mode is only for --method setcover");
+    throw geometry::InputError("", 0, "--face",
+                               "face mode is only for --method setcover");
   if (a.time_limit_s < 0.0 || !std::isfinite(a.time_limit_s))
     throw geometry::InputError("", 0, "--time-limit", "must be >= 0 seconds");
 
@@ -221,6 +227,7 @@ int RunPlan(const PlanArgs& a) {
     o.grid.yaw_step_rad = DegToRad(a.yaw_step_deg);
     if (a.face) o.face = true;
     o.face_direction_step_rad = DegToRad(a.face_step_deg);
+    o.face_goal_distance_m = a.face_goal_distance_m;
     o.face_test = a.face_test == "horizontal" ? coverage::FaceFovTest::kHorizontal
                                               : coverage::FaceFovTest::kFov3d;
     o.k = a.k;
@@ -250,6 +257,18 @@ int RunPlan(const PlanArgs& a) {
     else
       PrintText(summary, a, face);
     return kExitNotMet;
+  }
+  // docs/layout-format.md: `scene` is relative to the layout file, so the pair
+  // stays valid when the folder moves (or absolute when no relative path exists).
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path scene_abs = fs::absolute(a.scene_path, ec);
+    const fs::path out_dir = fs::absolute(a.output, ec).parent_path();
+    fs::path rel =
+        scene_abs.lexically_normal().lexically_relative(out_dir.lexically_normal());
+    summary.layout.scene =
+        rel.empty() ? scene_abs.lexically_normal().string() : rel.string();
   }
   layout::SaveLayout(summary.layout, a.output);
   if (a.json)
@@ -287,8 +306,13 @@ Verb AddPlanVerb(CLI::App& app) {
   cmd->add_option("--face-step", a->face_step_deg,
                   "face direction step, deg (default: the scene's)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--face-test", a->face_test,
-                  "3d (face inside the 3-D FOV, default) or horizontal (the paper's test)");
+  cmd->add_option("--face-goal-distance", a->face_goal_distance_m,
+                  "face mode: only directions whose quadrotor goal this far ahead of the "
+                  "face stays over the ROI, m (1.5, the paper's; 0 = every direction)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option(
+      "--face-test", a->face_test,
+      "3d (face inside the 3-D FOV, default) or horizontal (the paper's test)");
   cmd->add_option("--k", a->k, "required coverage (default: the scene's requirements.k)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--log", a->log_path, "write progress events as JSON lines to FILE")
@@ -305,15 +329,18 @@ Verb AddPlanVerb(CLI::App& app) {
   cmd->add_option("--bound-s-step", a->bound_s_step_m,
                   "state cells of the continuous bound: s step, m (default: --s-step)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--bound-pitch-step", a->bound_pitch_step_deg,
-                  "state cells of the continuous bound: pitch step, deg (default: --pitch-step)")
+  cmd->add_option(
+         "--bound-pitch-step", a->bound_pitch_step_deg,
+         "state cells of the continuous bound: pitch step, deg (default: --pitch-step)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--bound-yaw-step", a->bound_yaw_step_deg,
-                  "state cells of the continuous bound: yaw step, deg (default: --yaw-step)")
+  cmd->add_option(
+         "--bound-yaw-step", a->bound_yaw_step_deg,
+         "state cells of the continuous bound: yaw step, deg (default: --yaw-step)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--progress", a->progress, "show the progress line even when not a terminal");
+  cmd->add_flag("--progress", a->progress,
+                "show the progress line even when not a terminal");
   cmd->add_flag("--no-progress", a->no_progress, "never show the progress line");
   return {cmd, [a] { return RunPlan(*a); }};
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
@@ -56,6 +57,27 @@ FaceElements MakeFaceElements(const RoiSamples& roi, double step, double height_
         f.xy.emplace_back(roi.x[i], roi.y[i]);
   }
   return f;
+}
+
+Bitset TrackableFaceElements(const FaceElements& el, const RoiSamples& roi,
+                             double goal_distance_m) {
+  Bitset out(el.size());
+  if (!(goal_distance_m > 0.0) || !roi.is_grid() || !(roi.step_m > 0.0)) {
+    for (size_t e = 0; e < el.size(); ++e) out.Set(e);
+    return out;
+  }
+  std::set<std::pair<int, int>> columns;
+  for (const Eigen::Vector3i& ijk : roi.ijk) columns.emplace(ijk.x(), ijk.y());
+  for (size_t c = 0; c < el.xy.size(); ++c) {
+    for (size_t d = 0; d < el.psi.size(); ++d) {
+      const double gx = el.xy[c].x() + goal_distance_m * std::cos(el.psi[d]);
+      const double gy = el.xy[c].y() + goal_distance_m * std::sin(el.psi[d]);
+      const int i = static_cast<int>(std::lround((gx - roi.origin.x()) / roi.step_m));
+      const int j = static_cast<int>(std::lround((gy - roi.origin.y()) / roi.step_m));
+      if (columns.count({i, j})) out.Set(c * el.psi.size() + d);
+    }
+  }
+  return out;
 }
 
 Bitset FaceVisible(const FaceElements& el, const geometry::Pose& world_T_camera,

@@ -585,7 +585,6 @@ ContinuousBound ComputeContinuousBound(const geometry::Scene& scene,
   SetCoverOptions cover_options = options.cover;
   if (options.known_upper_bound > 0)
     cover_options.stop_at_lower_bound = options.known_upper_bound;
-  if (getenv("BOUND_LP")) cover_options.lp_only = true;
   const SetCoverResult cover =
       SolveSetCover(relaxed, cover_options, stop, [&](const Progress& e) {
         if (!progress) return;

@@ -1004,9 +1004,6 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
   r.trivial_lower_bound = TrivialBound(problem, d);
   r.lower_bound = r.trivial_lower_bound;
   SetCoverOptions options = options_in;
-  if (getenv("SC_INIT")) options.initial_rows = atoi(getenv("SC_INIT"));
-  if (getenv("SC_ADD")) options.rows_per_round = atoi(getenv("SC_ADD"));
-  if (getenv("SC_ITERS")) options.local_search_iterations = atoi(getenv("SC_ITERS"));
   auto report = [&](const char* phase) {
     if (!progress) return;
     Progress p;
@@ -1069,11 +1066,7 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
       }
       std::vector<int> start = r.chosen;
       start.erase(start.begin() + drop);
-      const auto tls = Clock::now();
       const detail::LocalSearchResult ls = local_search(start, r.chosen.size());
-      if (getenv("SCDBG"))
-        fprintf(stderr, "reduce to %zu: ls %.3f s unmet %zu swaps %d kicks %d\n",
-                start.size(), SecondsSince(tls), ls.unmet, ls.swaps, ls.kicks);
       if (ls.unmet != 0) {
         hard_seed = UnmetElements(problem, d.demand, ls.chosen);
         break;
@@ -1143,16 +1136,9 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
       r.time_limited = true;
       break;
     }
-    const auto tdbg = Clock::now();
     const detail::RowIlpResult ilp = detail::SolveRowIlp(
         problem, d.demand, rows, r.chosen, budget,
         options.seed + static_cast<uint64_t>(round), options.lp_only, stop);
-    if (getenv("SCDBG"))
-      fprintf(stderr,
-              "round %d rows %zu kept %zu vars %zu ilp %.3f s bound %.3f optimal %d size "
-              "%zu\n",
-              round, rows.size(), ilp.rows_kept, ilp.distinct_columns, SecondsSince(tdbg),
-              ilp.bound, ilp.optimal, ilp.chosen.size());
     ++r.rounds;
     r.rows_used = rows.size();
     r.lower_bound = std::max(r.lower_bound, CeilBound(ilp.bound));
@@ -1192,11 +1178,7 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
             ilp.chosen.size() + 1 < r.chosen.size()
                 ? PadGreedy(problem, d.demand, ilp.chosen, r.chosen.size() - 1)
                 : ilp.chosen;
-        const auto tls = Clock::now();
         const detail::LocalSearchResult ls = local_search(start, 1000 + round);
-        if (getenv("SCDBG"))
-          fprintf(stderr, "  ls from %zu: %.3f s unmet %zu swaps %d kicks %d\n",
-                  start.size(), SecondsSince(tls), ls.unmet, ls.swaps, ls.kicks);
         if (ls.unmet == 0) {
           accept(ls.chosen);
           report("ilp");

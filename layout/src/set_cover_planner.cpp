@@ -42,6 +42,8 @@ std::string SetCoverPlanOptions::validate() const {
   if (std::string e = grid.validate(); !e.empty()) return e;
   if (face_direction_step_rad < 0.0 || !std::isfinite(face_direction_step_rad))
     return "face direction step must be >= 0 (0 = the scene's)";
+  if (face_goal_distance_m < 0.0 || !std::isfinite(face_goal_distance_m))
+    return "face goal distance must be >= 0 m (0 = every direction)";
   if (k < 0) return "k must be >= 0 (0 = the scene's)";
   if (!(ilp_time_limit_s > 0.0)) return "ILP time limit must be positive";
   if (!(bound_time_limit_s > 0.0)) return "bound time limit must be positive";
@@ -112,6 +114,17 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   SetCoverProblem problem;
   problem.num_elements = num_elements;
   problem.k = k;
+  size_t required = num_elements;
+  if (face && options.face_goal_distance_m > 0.0) {
+    problem.required =
+        coverage::TrackableFaceElements(faces, roi, options.face_goal_distance_m);
+    required = problem.required.Count();
+    summary.notes.push_back(std::to_string(required) + " of " +
+                            std::to_string(num_elements) +
+                            " face elements are required: the quadrotor's goal " +
+                            Fixed(options.face_goal_distance_m, 2) +
+                            " m ahead of the face stays over the ROI");
+  }
   problem.columns =
       face ? CandidateFaceVisibility(faces, poses, fov, face_angle, engine.occluder(),
                                      options.face_test, options.threads, &stop, report)
@@ -255,10 +268,10 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   }
   if (summary.uncoverable > 0)
     summary.notes.push_back(
-        std::to_string(summary.uncoverable) + " of " + std::to_string(num_elements) +
+        std::to_string(summary.uncoverable) + " of " + std::to_string(required) +
         (face ? " face elements" : " points") + " cannot be covered " +
         (k > 1 ? "k times " : "") + "from any candidate; coverage is over the other " +
-        std::to_string(num_elements - summary.uncoverable));
+        std::to_string(required - summary.uncoverable));
   summary.seconds = SecondsSince(t0);
   return summary;
 }

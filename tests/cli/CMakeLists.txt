@@ -4,6 +4,7 @@ vantage_test(cli_tests
   SOURCES
     main_test.cpp
     verb_check_test.cpp
+    verb_plan_test.cpp
     verb_export_test.cpp
     verb_validate_test.cpp
     verb_verify_test.cpp

@@ -71,6 +71,38 @@ TEST(MakeFaceElements, ColumnsAndDirections) {
   EXPECT_THROW(MakeFaceElements(pts, 0.0, 1.0), std::invalid_argument);
 }
 
+// The seed lab's ROI is the rectangle [0, 3] x [0, 3.5] on a 0.1 m grid, so a
+// goal is over the ROI iff it lies in the rectangle grown by half a step.
+TEST(TrackableFaceElements, GoalAheadOfTheFaceStaysOverTheRoi) {
+  const RoiSamples roi = SampleRoi(SeedLab());
+  const FaceElements el = MakeFaceElements(roi, DegToRad(10), 1.6);
+  const Bitset trackable = TrackableFaceElements(el, roi, 1.5);
+  size_t checked = 0;
+  for (size_t e = 0; e < el.size(); ++e) {
+    const Eigen::Vector2d goal =
+        el.xy[el.column(e)] + 1.5 * Eigen::Vector2d(std::cos(el.psi[el.direction(e)]),
+                                                    std::sin(el.psi[el.direction(e)]));
+    const double inside =
+        std::min({goal.x() + 0.05, 3.05 - goal.x(), goal.y() + 0.05, 3.55 - goal.y()});
+    if (std::abs(inside) < 1e-6) continue;  // on the rounding boundary
+    EXPECT_EQ(trackable.Test(e), inside > 0.0) << "element " << e;
+    ++checked;
+  }
+  EXPECT_GT(checked, el.size() * 9 / 10);
+  // Facing +x from x = 1.5 the goal is at x = 3.0 (the last column); from 1.6 not.
+  const size_t dir0 = 0;
+  for (size_t c = 0; c < el.xy.size(); ++c) {
+    if (std::abs(el.xy[c].x() - 1.5) < 1e-4) {
+      EXPECT_TRUE(trackable.Test(c * el.psi.size() + dir0));
+    }
+    if (std::abs(el.xy[c].x() - 1.6) < 1e-4) {
+      EXPECT_FALSE(trackable.Test(c * el.psi.size() + dir0));
+    }
+  }
+  // Distance 0: every element.
+  EXPECT_EQ(TrackableFaceElements(el, roi, 0.0).Count(), el.size());
+}
+
 TEST(FaceAngle, IsEquationSeven) {
   // Face at the origin looking +x, camera straight ahead: alpha = 0.
   EXPECT_NEAR(FaceAngle({0, 0}, 0.0, {2, 0}), 0.0, 1e-15);

@@ -32,7 +32,8 @@ SetCoverPlanOptions TinyOptions() {
 
 // Exhaustive minimum number of the sets whose union meets `need` k times;
 // 99 when more than max_size are needed.
-int Exhaustive(const std::vector<Bitset>& sets, const std::vector<int>& need, int max_size) {
+int Exhaustive(const std::vector<Bitset>& sets, const std::vector<int>& need,
+               int max_size) {
   const int n = static_cast<int>(sets.size());
   std::vector<int> count(need.size(), 0);
   for (int size = 0; size <= max_size; ++size) {
@@ -64,7 +65,8 @@ struct Reference {
   size_t uncoverable = 0;
 };
 
-Reference ReferenceFor(const geometry::Scene& scene, const coverage::CoverageEngine& engine,
+Reference ReferenceFor(const geometry::Scene& scene,
+                       const coverage::CoverageEngine& engine,
                        const SetCoverPlanOptions& o, int k) {
   Reference r;
   r.sets = engine.VisibleMany(CandidatePoses(scene, MakeCandidates(scene, o.grid)));
@@ -201,30 +203,42 @@ TEST(SetCoverPlanner, FaceModeCoversEveryCoverablePair) {
   SetCoverPlanOptions o = TinyOptions();
   o.face = true;
   o.face_direction_step_rad = DegToRad(30);
-  for (auto test : {coverage::FaceFovTest::kFov3d, coverage::FaceFovTest::kHorizontal}) {
-    o.face_test = test;
-    StopToken stop;
-    const PlanSummary s = PlanSetCover(scene, engine, o, stop);
-    const coverage::FaceElements faces = coverage::MakeFaceElements(
-        engine.roi(), DegToRad(30), scene.requirements.face.height_m);
-    EXPECT_EQ(s.elements, faces.size());
-    // Brute force: pairs seen by some candidate vs by the layout.
-    CandidateGridOptions g = o.grid;
-    g.single_pitch = test == coverage::FaceFovTest::kHorizontal;
-    const auto poses = CandidatePoses(scene, MakeCandidates(scene, g));
-    Bitset coverable(faces.size()), covered(faces.size());
-    for (const auto& p : poses)
-      coverable |= coverage::FaceVisible(faces, p, engine.fov(),
-                                         scene.requirements.face.max_angle_rad, nullptr, test);
-    for (const auto& p : s.layout.Poses())
-      covered |= coverage::FaceVisible(faces, p, engine.fov(),
-                                       scene.requirements.face.max_angle_rad, nullptr, test);
-    EXPECT_EQ(coverable.CountAndNot(covered), 0u);
-    EXPECT_EQ(s.uncoverable, faces.size() - coverable.Count());
-    EXPECT_EQ(s.uncovered, 0u);
-    EXPECT_LE(s.continuous_lower_bound, s.cameras);
-    EXPECT_GT(s.cameras, 0);
-  }
+  for (double goal_m : {0.0, 1.5})
+    for (auto test :
+         {coverage::FaceFovTest::kFov3d, coverage::FaceFovTest::kHorizontal}) {
+      SCOPED_TRACE(goal_m);
+      o.face_test = test;
+      o.face_goal_distance_m = goal_m;
+      StopToken stop;
+      const PlanSummary s = PlanSetCover(scene, engine, o, stop);
+      const coverage::FaceElements faces = coverage::MakeFaceElements(
+          engine.roi(), DegToRad(30), scene.requirements.face.height_m);
+      EXPECT_EQ(s.elements, faces.size());
+      // Brute force: pairs seen by some candidate vs by the layout.
+      CandidateGridOptions g = o.grid;
+      g.single_pitch = test == coverage::FaceFovTest::kHorizontal;
+      const auto poses = CandidatePoses(scene, MakeCandidates(scene, g));
+      Bitset coverable(faces.size()), covered(faces.size());
+      for (const auto& p : poses)
+        coverable |= coverage::FaceVisible(
+            faces, p, engine.fov(), scene.requirements.face.max_angle_rad, nullptr, test);
+      for (const auto& p : s.layout.Poses())
+        covered |= coverage::FaceVisible(
+            faces, p, engine.fov(), scene.requirements.face.max_angle_rad, nullptr, test);
+      // Only the directions the quadrotor can serve are required (all when 0).
+      const Bitset required =
+          coverage::TrackableFaceElements(faces, engine.roi(), goal_m);
+      if (goal_m > 0.0) {
+        EXPECT_GT(required.Count(), 0u);
+        EXPECT_LT(required.Count(), faces.size());
+      }
+      coverable &= required;
+      EXPECT_EQ(coverable.CountAndNot(covered), 0u);
+      EXPECT_EQ(s.uncoverable, required.Count() - coverable.Count());
+      EXPECT_EQ(s.uncovered, 0u);
+      EXPECT_LE(s.continuous_lower_bound, s.cameras);
+      EXPECT_GT(s.cameras, 0);
+    }
 }
 
 TEST(SetCoverPlanner, StopBeforeCandidatesGivesNoLayout) {

@@ -59,6 +59,16 @@ struct FaceElements {
 FaceElements MakeFaceElements(const RoiSamples& roi, double direction_step_rad,
                               double height_m);
 
+// The elements a face-following quadrotor can serve without leaving the area
+// (paper 001, "Optimization using only environmental cameras": the condition is
+// checked for "psi_p that can be tracked by the quadrotor without getting out of
+// area"): the goal xy + goal_distance_m * (cos psi, sin psi) rounds to a grid
+// column of the ROI (it lies within half a step of one in x and y).
+// goal_distance_m <= 0 or a non-grid ROI: every element. `elements` must come
+// from MakeFaceElements(roi, ...).
+Bitset TrackableFaceElements(const FaceElements& elements, const RoiSamples& roi,
+                             double goal_distance_m);
+
 // Elements seen by one camera (see above). const inputs => thread-safe.
 Bitset FaceVisible(const FaceElements& elements, const geometry::Pose& world_T_camera,
                    const geometry::FovLimits& fov, double max_angle_rad,

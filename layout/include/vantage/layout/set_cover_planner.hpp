@@ -38,8 +38,12 @@ struct SetCoverPlanOptions {
   double face_direction_step_rad = 0.0;  // 0 = scene.requirements.face.direction_step_rad
   coverage::FaceFovTest face_test = coverage::FaceFovTest::kFov3d;  // kHorizontal: the
                                                                     // paper's 2-D test
-  int k = 0;               // 0 = scene.requirements.k
-  uint64_t seed = 1;       // row sampling of the lazy ILP, CBC's seed, refinement
+  // Face mode: only the directions a face-following quadrotor can serve, i.e.
+  // its goal this far ahead of the face stays over the ROI (paper 001; 1.5 m is
+  // its d_goal). 0 = every direction.
+  double face_goal_distance_m = 1.5;
+  int k = 0;                       // 0 = scene.requirements.k
+  uint64_t seed = 1;               // row sampling of the lazy ILP, CBC's seed, refinement
   double ilp_time_limit_s = 60.0;  // the grid ILP's own budget (the StopToken may end
                                    // it earlier)
   bool continuous_bound = true;
@@ -48,9 +52,9 @@ struct SetCoverPlanOptions {
   // The relaxed ILP's budget: on the seed lab the bound reaches 3 within a
   // second and 4 after 5-20 s (docs/performance.md).
   double bound_time_limit_s = 5.0;
-  bool refine = true;       // RefineLayout (point mode, full coverage only)
+  bool refine = true;            // RefineLayout (point mode, full coverage only)
   RefineOptions refine_options;  // its seed and threads are set from this struct
-  int threads = 0;          // TBB threads for face sets and bound sets, 0 = all
+  int threads = 0;               // TBB threads for face sets and bound sets, 0 = all
   std::string validate() const;  // empty = OK
 };
 
@@ -60,7 +64,8 @@ struct SetCoverPlanOptions {
 // std::invalid_argument when options.validate() fails or the scene has no rails.
 // Progress phases: "candidates", "greedy", "ilp", "bound-sets", "bound",
 // "refine", "check".
-PlanSummary PlanSetCover(const geometry::Scene& scene, const coverage::CoverageEngine& engine,
+PlanSummary PlanSetCover(const geometry::Scene& scene,
+                         const coverage::CoverageEngine& engine,
                          const SetCoverPlanOptions& options, const StopToken& stop,
                          const ProgressSink& progress = {});
 

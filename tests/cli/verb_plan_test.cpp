@@ -1,0 +1,122 @@
+// `vantage plan SCENE -o LAYOUT`: the written layout passes `vantage check`, names
+// its scene relative to itself, is byte-identical for the same seed, and Ctrl-C
+// (SIGINT) stops the run cleanly with the best complete layout written.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "cli_runner.hpp"
+
+namespace vantage::cli::testing {
+namespace {
+
+class Plan : public ::testing::Test {
+ protected:
+  Plan() : dir_("vantage_cli_plan") {
+    scene_path_ = dir_ / "pillar.yaml";
+    WriteFile(scene_path_, PillarSceneText());
+    std::filesystem::create_directories(dir_.path() / "out");
+  }
+  TempDir dir_;
+  std::string scene_path_;
+};
+
+TEST_F(Plan, LayoutPassesTheCheckAndNamesItsSceneRelativeToItself) {
+  const std::string layout = dir_ / "out/layout.json";
+  const CliResult plan = RunVantage({"plan", scene_path_, "-o", layout, "--json",
+                                     "--no-progress", "--bound-time-limit", "2"},
+                                    dir_);
+  ASSERT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+  ASSERT_TRUE(nlohmann::json::accept(plan.out)) << plan.out;
+  const nlohmann::json summary = nlohmann::json::parse(plan.out);
+  const nlohmann::json file = nlohmann::json::parse(ReadFile(layout));
+  EXPECT_EQ(file["scene"], "../pillar.yaml");
+  ASSERT_FALSE(file["cameras"].empty());
+  EXPECT_EQ(summary["uncovered"], 0);
+  // The independent check of the written file agrees: nothing uncovered.
+  const CliResult check = RunVantage({"check", scene_path_, layout, "--json"}, dir_);
+  ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
+  const nlohmann::json report = nlohmann::json::parse(check.out);
+  EXPECT_EQ(report["uncovered"], 0) << check.out;
+}
+
+TEST_F(Plan, SameSeedGivesTheSameFile) {
+  const std::string a = dir_ / "a.json", b = dir_ / "b.json";
+  for (const std::string& out : {a, b}) {
+    const CliResult r = RunVantage({"plan", scene_path_, "-o", out, "--seed", "7",
+                                    "--no-progress", "--no-bound", "--threads", "2"},
+                                   dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string text = ReadFile(a);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text, ReadFile(b));
+}
+
+TEST_F(Plan, BadOptionsExitTwoAndWriteNothing) {
+  const std::string layout = dir_ / "never.json";
+  const CliResult r =
+      RunVantage({"plan", scene_path_, "-o", layout, "--method", "simplex"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--method"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(layout));
+}
+
+// Runs `vantage plan` on the seed lab with a long budget for the continuous bound,
+// waits until its log shows a complete cover, sends SIGINT, and expects a clean
+// stop with that cover written.
+TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
+  const std::string scene =
+      std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
+  const std::string layout = dir_ / "out/stopped.json";
+  const std::string log = dir_ / "plan.jsonl";
+  const std::string out = dir_ / "plan.out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    execl(VANTAGE_CLI, VANTAGE_CLI, "plan", scene.c_str(), "-o", layout.c_str(),
+          "--bound-time-limit", "300", "--log", log.c_str(), "--no-progress", "--json",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // A complete cover exists once the greedy phase has logged a camera count.
+  bool covered = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!covered && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    covered = ReadFile(log).find("\"phase\": \"ilp\"") != std::string::npos;
+  }
+  ASSERT_TRUE(covered) << ReadFile(out);
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << ReadFile(out);
+  const std::string text = ReadFile(out);
+  // Exit 0: the stopped run still has a complete layout.
+  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  EXPECT_NE(text.find("stopping"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"status\": \"stopped\""), std::string::npos) << text;
+  const nlohmann::json file = nlohmann::json::parse(ReadFile(layout));
+  EXPECT_FALSE(file["cameras"].empty());
+  // No temporary file is left next to the layout.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir_.path() / "out")) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+}
+
+}  // namespace
+}  // namespace vantage::cli::testing
