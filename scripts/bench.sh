@@ -96,6 +96,53 @@ section_paper_pso() {
   run_bench vantage_bench_layout --benchmark_filter='Evaluation'
 }
 
+# ---------------------------------------------------------------- plan
+# `vantage plan` (default method: candidate grid + set cover + bounds + NLopt) on
+# the seed lab: wall seconds per run (the issue's target: <= 5 cameras in < 10 s),
+# cameras, grid lower bound, continuous lower bound, sum n, min margin; then the
+# robustness objective, then face mode at each step of PLAN_FACE_STEPS (deg,
+# default "10 1"; 1 deg takes minutes). Env: PLAN_SEEDS (default "1 2 3"),
+# PLAN_OUT (default $BUILD_DIR/bench-plan).
+SECTIONS+=(plan)
+section_plan() {
+  ensure_built vantage
+  local vantage="$BUILD_DIR/cli/vantage"
+  local out="${PLAN_OUT:-$BUILD_DIR/bench-plan}"
+  mkdir -p "$out"
+  header "plan (vantage plan, seed lab)"
+  local runs=() seed step
+  for seed in ${PLAN_SEEDS:-1 2 3}; do
+    "$vantage" plan examples/seed-lab/scene.yaml -o "$out/points-$seed.json" --seed "$seed" \
+      --json --no-progress > "$out/points-$seed.txt" || true
+    runs+=("$out/points-$seed.txt")
+  done
+  "$vantage" plan examples/seed-lab/scene.yaml -o "$out/margin-1.json" --objective margin \
+    --json --no-progress > "$out/margin-1.txt" || true
+  runs+=("$out/margin-1.txt")
+  for step in ${PLAN_FACE_STEPS:-10 1}; do
+    "$vantage" plan examples/seed-lab/scene.yaml -o "$out/face$step.json" --face \
+      --face-step "$step" --ilp-time-limit 120 --json --no-progress > "$out/face$step.txt" || true
+    runs+=("$out/face$step.txt")
+  done
+  python3 - "${runs[@]}" <<'PY'
+import json, pathlib, sys
+print(f"{'run':<12} {'status':<9} {'cams':>4} {'grid lb':>7} {'cont lb':>7} {'elements':>9} "
+      f"{'uncov':>5} {'sum n':>7} {'margin mm (deg)':>16} {'wall s':>7}")
+for f in sys.argv[1:]:
+    p = pathlib.Path(f)
+    try:
+        s = json.loads(p.read_text())
+    except ValueError:
+        print(f"{p.stem:<12} failed: {p.read_text()[:200]}")
+        continue
+    margin = (f"{1000 * s['min_margin_m']:.1f} ({s['min_margin_deg']:.2f})"
+              if s["mode"] == "points" else "-")
+    print(f"{p.stem:<12} {s['status']:<9} {s['cameras']:>4} {s['lower_bound']:>7} "
+          f"{s['continuous_lower_bound']:>7} {s['elements']:>9} {s['uncovered']:>5} "
+          f"{s['sum_n']:>7} {margin:>16} {s['seconds']:>7.2f}")
+PY
+}
+
 # ---------------------------------------------------------------- simulate
 # Closed loop (`vantage simulate`) on the seed lab with the planned layout and
 # the paper's experiment path: the acceptance figures (fused head position and
@@ -104,8 +151,13 @@ section_paper_pso() {
 # one frame per camera + fusion + control per camera period).
 # Env: SIM_SEEDS (default "1 2 3"), SIM_ARGS (extra `vantage simulate` flags),
 #      SIM_LAYOUT (default $BUILD_DIR/seed-lab-layout.json, planned if missing),
-#      SIM_OUT (default $BUILD_DIR/bench-simulate). The two fusion modes run as
-#      two parallel processes.
+#      SIM_OUT (default $BUILD_DIR/bench-simulate), SIM_PARALLEL=1 runs the two
+#      fusion modes as two parallel processes (default: one run at a time, so
+#      that the speed columns are those of an unshared run).
+# Columns: quad-vs-goal is the paper's metric (true quadrotor vs the thresholded
+# goal x_d,f, every tick with a goal). Two extra columns, from log.csv, are
+# diagnostics and not the paper's metric: "vs x_d,q" against the eq. 9 filtered
+# goal, and "settled" against x_d,f on ticks whose held goal is >= 5 s old.
 SECTIONS+=(simulate)
 section_simulate() {
   ensure_built vantage
@@ -119,31 +171,61 @@ section_simulate() {
   local out="${SIM_OUT:-$BUILD_DIR/bench-simulate}"
   mkdir -p "$out"
   echo "   args: ${SIM_ARGS:-(defaults)}; output: $out"
-  local f
-  for f in paper kalman; do
-    (
-      for seed in ${SIM_SEEDS:-1 2 3}; do
-        # shellcheck disable=SC2086
-        "$vantage" simulate examples/seed-lab/scene.yaml "$layout" --fusion "$f" \
-          --seed "$seed" -o "$out/$f-$seed" --no-progress ${SIM_ARGS:-} > "$out/$f-$seed.txt"
-      done
-    ) &
-  done
-  wait
+  run_mode() {
+    local f=$1 seed
+    for seed in ${SIM_SEEDS:-1 2 3}; do
+      # shellcheck disable=SC2086
+      "$vantage" simulate examples/seed-lab/scene.yaml "$layout" --fusion "$f" \
+        --seed "$seed" -o "$out/$f-$seed" --no-progress ${SIM_ARGS:-} > "$out/$f-$seed.txt"
+    done
+  }
+  if [ "${SIM_PARALLEL:-0}" = 1 ]; then
+    run_mode paper &
+    run_mode kalman &
+    wait
+  else
+    run_mode paper
+    run_mode kalman
+  fi
+  echo "   load after the runs: $(uptime | sed 's/.*load/load/')"
   python3 - "$out" <<'PY'
-import json, pathlib, sys
+import csv, json, math, pathlib, sys
 out = pathlib.Path(sys.argv[1])
+
+def log_diagnostics(path):
+    """Mean |quad - x_d,q| and mean |quad - x_d,f| once x_d,f is >= 5 s old."""
+    filt, settled, since, prev = [], [], 0.0, None
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            if r["goal_held_x"] == "":
+                continue
+            t = float(r["t"])
+            q = [float(r["quad_" + a]) for a in "xyz"]
+            h = [float(r["goal_held_" + a]) for a in "xyz"]
+            if prev is None or h != prev[1]:
+                since = t
+            prev = (t, h)
+            if r["goal_filtered_x"] != "":
+                g = [float(r["goal_filtered_" + a]) for a in "xyz"]
+                filt.append(math.dist(q, g))
+            if t - since >= 5.0:
+                settled.append(math.dist(q, h))
+    mean = lambda v: sum(v) / len(v) if v else float("nan")
+    return mean(filt), mean(settled), len(settled)
+
 print(f"{'run':<10} {'head m':>7} {'yaw rad':>7} {'quad m':>7} {'goal m (sd)':>13} "
-      f"{'goal rad (sd)':>14} {'min cams p/q':>12} {'no cam s p/q':>12} {'idsw':>5} "
-      f"{'x rt':>5} {'x cpu':>5} {'ms/period':>9}")
+      f"{'goal rad (sd)':>14} {'vs x_d,q':>8} {'settled':>7} {'min cams p/q':>12} "
+      f"{'no cam s p/q':>12} {'idsw':>5} {'x rt':>5} {'x cpu':>5} {'ms/period':>9}")
 for d in sorted(p for p in out.iterdir() if (p / "metrics.json").exists()):
     m = json.loads((d / "metrics.json").read_text())
     t = json.loads((d / "timing.json").read_text())
     p, q, g = m["person"], m["quadrotor"], m["quadrotor_vs_goal"]
+    vs_q, settled, _ = log_diagnostics(d / "log.csv")
     print(f"{d.name:<10} {p['head_position_error_m']['mean']:7.3f} "
           f"{p['yaw_error_rad']['mean']:7.3f} {q['position_error_m']['mean']:7.3f} "
           f"{g['position_error_m']['mean']:6.3f} ({g['position_error_m']['sd']:.3f}) "
           f"{g['yaw_error_rad']['mean']:6.3f} ({g['yaw_error_rad']['sd']:.3f}) "
+          f"{vs_q:8.3f} {settled:7.3f} "
           f"{p['cameras_fov']['min']:>6}/{q['cameras_fov']['min']:<5} "
           f"{p['cameras_detecting']['time_none_s']:>5.2f}/{q['cameras_detecting']['time_none_s']:<6.2f} "
           f"{p['id_switches'] + q['id_switches']:>5} {t['realtime_factor']:5.2f} "

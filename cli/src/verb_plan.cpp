@@ -45,9 +45,10 @@ struct PlanArgs {
   std::string log_path;
   bool json = false;
   bool no_refine = false;
+  std::string objective = "sum-n";
   bool no_bound = false;
   double ilp_time_limit_s = 60.0;
-  double bound_time_limit_s = 5.0;
+  double bound_time_limit_s = 3.0;
   double bound_s_step_m = 0.0;  // 0 = the grid's steps
   double bound_pitch_step_deg = 0.0;
   double bound_yaw_step_deg = 0.0;
@@ -120,7 +121,9 @@ void PrintText(const layout::PlanSummary& s, const PlanArgs& a, bool face) {
   if (s.uncoverable > 0)
     std::cout << "uncoverable   " << s.uncoverable << " (no candidate can cover them)\n";
   std::cout << "sum n         " << s.sum_n << "\n";
-  if (!face) std::cout << Format("min margin    %.4f m\n", s.min_margin_m);
+  if (!face)
+    std::cout << Format("min margin    %.4f m (%.2f deg at the binding point's depth)\n",
+                        s.min_margin_m, s.min_margin_deg);
   std::cout << Format("seconds       %.2f\n", s.seconds);
   std::cout << "layout        " << a.output << "\n";
   for (const std::string& note : s.notes) std::cout << "note          " << note << "\n";
@@ -143,6 +146,7 @@ void PrintJson(const layout::PlanSummary& s, const PlanArgs& a, bool face) {
   out += Format("  \"uncoverable\": %zu,\n", s.uncoverable);
   out += Format("  \"sum_n\": %llu,\n", static_cast<unsigned long long>(s.sum_n));
   out += Format("  \"min_margin_m\": %.6f,\n", s.min_margin_m);
+  out += Format("  \"min_margin_deg\": %.4f,\n", s.min_margin_deg);
   out += Format("  \"seconds\": %.3f,\n", s.seconds);
   out += Format("  \"seed\": %llu,\n", static_cast<unsigned long long>(a.seed));
   out += "  \"layout\": " + JsonString(a.output) + ",\n";
@@ -239,6 +243,8 @@ int RunPlan(const PlanArgs& a) {
     o.cells.yaw_step_rad = DegToRad(a.bound_yaw_step_deg);
     o.continuous_bound = !a.no_bound;
     o.refine = !a.no_refine;
+    if (a.objective == "margin")
+      o.refine_options.objective = layout::RefineOptions::Objective::kMinMargin;
     o.threads = a.threads;
     if (std::string e = o.validate(); !e.empty())
       throw geometry::InputError("", 0, "plan options", e);
@@ -319,12 +325,17 @@ Verb AddPlanVerb(CLI::App& app) {
       ->type_name("FILE");
   cmd->add_flag("--json", a->json, "print the summary as JSON");
   cmd->add_flag("--no-refine", a->no_refine, "skip the continuous refinement");
+  cmd->add_option("--objective", a->objective,
+                  "what the refinement maximises: sum-n (cameras per point, default) or "
+                  "margin (the smallest margin inside the reduced FOV: extra mounting "
+                  "error the layout tolerates)")
+      ->check(CLI::IsMember({"sum-n", "margin"}));
   cmd->add_flag("--no-bound", a->no_bound, "skip the continuous lower bound");
   cmd->add_option("--ilp-time-limit", a->ilp_time_limit_s,
                   "budget of the grid ILP, s (60)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--bound-time-limit", a->bound_time_limit_s,
-                  "budget of the continuous bound's ILP, s (5)")
+                  "budget of the continuous bound's ILP, s (3)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--bound-s-step", a->bound_s_step_m,
                   "state cells of the continuous bound: s step, m (default: --s-step)")

@@ -333,6 +333,7 @@ void FillSummary(const coverage::CoverageEngine& engine,
   const MarginReport margin =
       MinMargin(engine.roi(), engine.fov(), poses, sets, objective.k());
   summary->min_margin_m = margin.min_margin_m;
+  summary->min_margin_deg = margin.min_margin_deg;
   if (!poses.empty() && std::isfinite(margin.min_margin_m))
     summary->notes.push_back("min margin " + Fixed(margin.min_margin_m, 4) + " m (" +
                              Fixed(margin.min_margin_deg, 2) + " deg at depth " +

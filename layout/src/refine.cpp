@@ -304,6 +304,7 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
     summary.sum_n = report.sum_n;
     const MarginReport margin = MinMargin(engine.roi(), engine.fov(), poses, sets, k);
     summary.min_margin_m = margin.min_margin_m;
+    summary.min_margin_deg = margin.min_margin_deg;
     summary.notes.push_back(
         "sum n " + std::to_string(input_sum_n) + " -> " + std::to_string(summary.sum_n) +
         ", min margin " + Fixed(input_margin, 4) + " -> " +

@@ -119,6 +119,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     problem.required =
         coverage::TrackableFaceElements(faces, roi, options.face_goal_distance_m);
     required = problem.required.Count();
+    summary.elements = required;
     summary.notes.push_back(std::to_string(required) + " of " +
                             std::to_string(num_elements) +
                             " face elements are required: the quadrotor's goal " +
@@ -234,8 +235,11 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   for (size_t e = 0; e < num_elements; ++e)
     if (demand.demand[e] > 0 && n[e] < demand.demand[e]) ++summary.uncovered;
   summary.sum_n = SumN(visible);
-  if (!face && !visible.empty())
-    summary.min_margin_m = MinMargin(roi, fov, layout_poses, visible, k).min_margin_m;
+  if (!face && !visible.empty()) {
+    const MarginReport margin = MinMargin(roi, fov, layout_poses, visible, k);
+    summary.min_margin_m = margin.min_margin_m;
+    summary.min_margin_deg = margin.min_margin_deg;
+  }
 
   layout.metadata.method = "setcover";
   layout.metadata.seed = options.seed;

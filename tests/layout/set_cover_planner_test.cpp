@@ -213,7 +213,10 @@ TEST(SetCoverPlanner, FaceModeCoversEveryCoverablePair) {
       const PlanSummary s = PlanSetCover(scene, engine, o, stop);
       const coverage::FaceElements faces = coverage::MakeFaceElements(
           engine.roi(), DegToRad(30), scene.requirements.face.height_m);
-      EXPECT_EQ(s.elements, faces.size());
+      EXPECT_EQ(s.elements,
+                goal_m > 0.0
+                    ? coverage::TrackableFaceElements(faces, engine.roi(), goal_m).Count()
+                    : faces.size());
       // Brute force: pairs seen by some candidate vs by the layout.
       CandidateGridOptions g = o.grid;
       g.single_pitch = test == coverage::FaceFovTest::kHorizontal;

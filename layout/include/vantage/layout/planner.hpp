@@ -65,6 +65,7 @@ struct PlanSummary {
   size_t uncoverable = 0;           // elements no candidate at all can cover
   uint64_t sum_n = 0;               // sum over points of n(P)
   double min_margin_m = 0.0;        // smallest inward margin of a covered point (m)
+  double min_margin_deg = 0.0;      // the same as an angle at the binding point's depth
   double seconds = 0.0;
   std::string method;
   std::vector<std::string> notes;   // human-readable remarks for the summary

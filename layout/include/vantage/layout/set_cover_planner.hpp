@@ -50,8 +50,8 @@ struct SetCoverPlanOptions {
   // Cells of the continuous bound; steps of 0 take the grid's.
   StateCellOptions cells{0.0, 0.0, 0.0, false};
   // The relaxed ILP's budget: on the seed lab the bound reaches 3 within a
-  // second and 4 after 5-20 s (docs/performance.md).
-  double bound_time_limit_s = 5.0;
+  // second; 3 s keeps a whole default plan under 10 s there.
+  double bound_time_limit_s = 3.0;
   bool refine = true;            // RefineLayout (point mode, full coverage only)
   RefineOptions refine_options;  // its seed and threads are set from this struct
   int threads = 0;               // TBB threads for face sets and bound sets, 0 = all
