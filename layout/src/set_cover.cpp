@@ -254,9 +254,10 @@ namespace detail {
 // re-added at once; ties go to the column touched longest ago, then the lowest
 // index. Returns the state with the fewest short elements (sorted).
 LocalSearchResult WeightedSwapSearch(const SetCoverProblem& problem,
-                                     const std::vector<int>& demand, std::vector<int> chosen,
-                                     const LocalSearchOptions& options, double time_limit_s,
-                                     const StopToken* stop) {
+                                     const std::vector<int>& demand,
+                                     std::vector<int> chosen,
+                                     const LocalSearchOptions& options,
+                                     double time_limit_s, const StopToken* stop) {
   const auto t0 = Clock::now();
   const size_t m = problem.num_elements;
   const size_t n = problem.columns.size();
@@ -301,10 +302,15 @@ LocalSearchResult WeightedSwapSearch(const SetCoverProblem& problem,
   std::vector<int> candidates;
   std::vector<uint64_t> short_bits(coverage::Bitset::WordsFor(m), 0);
   std::vector<uint32_t> short_words;
+  const int64_t column_words = static_cast<int64_t>(coverage::Bitset::WordsFor(m));
+  int64_t work = 0;
   for (int64_t it = 0; it < options.max_iterations && !short_list.empty(); ++it) {
-    if ((it & 63) == 0 &&
-        (StopRequested(stop) || SecondsSince(t0) > time_limit_s))
-      break;
+    if (options.max_work > 0 && work > options.max_work) break;
+    if ((it & 63) == 0 && (StopRequested(stop) || SecondsSince(t0) > time_limit_s)) break;
+    // Work of this iteration: the chosen columns' words (loss), a scan of the
+    // candidate list, the short words of each candidate (gain).
+    work +=
+        static_cast<int64_t>(chosen.size() + 2) * column_words + static_cast<int64_t>(n);
     // Remove: smallest weighted loss.
     int out = -1;
     int64_t out_loss = 0;
@@ -343,6 +349,7 @@ LocalSearchResult WeightedSwapSearch(const SetCoverProblem& problem,
     for (uint32_t e : short_list) short_bits[e >> 6] |= uint64_t{1} << (e & 63);
     for (size_t w = 0; w < short_bits.size(); ++w)
       if (short_bits[w]) short_words.push_back(static_cast<uint32_t>(w));
+    work += static_cast<int64_t>(candidates.size() * short_words.size());
     int in = -1;
     int64_t in_gain = -1;
     for (int j : candidates) {
@@ -485,8 +492,9 @@ LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
   }
   // From the local minimum: the row-weighting search.
   if (current > 0 && !chosen.empty() && options.max_iterations > 0 && !out_of_time()) {
-    LocalSearchResult w = WeightedSwapSearch(problem, demand, best.chosen, options,
-                                             options.time_limit_s - SecondsSince(t0), stop);
+    LocalSearchResult w =
+        WeightedSwapSearch(problem, demand, best.chosen, options,
+                           options.time_limit_s - SecondsSince(t0), stop);
     best.swaps += w.swaps;
     kicks = w.kicks;
     if (w.unmet < best.unmet) {
@@ -1033,6 +1041,7 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
     detail::LocalSearchOptions lo;
     lo.seed = options.seed * 0x9E3779B97F4A7C15ull + salt;
     lo.max_iterations = options.local_search_iterations;
+    lo.max_work = options.local_search_work;
     lo.time_limit_s = std::max(0.0, std::min(options.local_search_time_s, remaining()));
     return detail::SwapLocalSearch(problem, d.demand, std::move(start), lo, stop);
   };
@@ -1102,8 +1111,8 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
   });
   for (size_t i = 0; i < hard_seed.size() && rows.size() < options.initial_rows / 2; ++i)
     add_row(hard_seed[i]);
-  for (size_t i = 0; i < by_hardness.size() && rows.size() < (options.initial_rows + 1) / 2;
-       ++i)
+  for (size_t i = 0;
+       i < by_hardness.size() && rows.size() < (options.initial_rows + 1) / 2; ++i)
     add_row(by_hardness[i]);
   {
     std::mt19937_64 rng(options.seed);

@@ -59,49 +59,53 @@ struct CoverDemand {
 CoverDemand ComputeDemand(const SetCoverProblem& problem);
 
 struct SetCoverOptions {
-  bool exact = true;                 // run the ILP after greedy (else greedy only)
-  double time_limit_s = 60.0;        // wall budget of the whole solve (greedy + ILP)
-  uint64_t seed = 1;                 // row sample and CBC's random seed
-  size_t initial_rows = 200;         // rows of the first ILP (hardest + sampled)
-  size_t rows_per_round = 100;       // uncovered rows added per round (at most)
+  bool exact = true;            // run the ILP after greedy (else greedy only)
+  double time_limit_s = 60.0;   // wall budget of the whole solve (greedy + ILP)
+  uint64_t seed = 1;            // row sample and CBC's random seed
+  size_t initial_rows = 200;    // rows of the first ILP (hardest + sampled)
+  size_t rows_per_round = 100;  // uncovered rows added per round (at most)
   // Rows to start from (e.g. those another ILP on the same elements ended
   // with); filled up to initial_rows with hard and sampled ones.
   std::vector<size_t> row_hint;
-  int max_rounds = 200;              // lazy row-generation rounds
-  bool lp_only = false;              // solve LP relaxations only (bound, no ILP)
+  int max_rounds = 200;  // lazy row-generation rounds
+  bool lp_only = false;  // solve LP relaxations only (bound, no ILP)
   // Swap local search (detail::SwapLocalSearch): shrinks greedy's cover
   // ("reduce and repair") and turns each ILP solution into a full cover.
   bool local_search = true;
   int64_t local_search_iterations = 20000;  // row-weighting moves per search
-  double local_search_time_s = 1.0;          // per search
+  // Deterministic budget per search in 64-bit word operations (~1e8 per CPU
+  // second here): unlike a time limit it gives the same result on a loaded
+  // machine, so the same seed gives the same layout. 0 = unlimited.
+  int64_t local_search_work = 60'000'000;
+  double local_search_time_s = 30.0;  // per search; a safety cap only
   // Stop as soon as the lower bound reaches this value (0 = never): for callers
   // that only need the bound and know it cannot exceed this.
   int stop_at_lower_bound = 0;
-  std::string validate() const;      // empty = OK
+  std::string validate() const;  // empty = OK
 };
 
 struct SetCoverResult {
   enum class Status {
-    kOptimal,     // count == lower bound
-    kFeasible,    // a full cover found, bound below it (time limit / round limit)
-    kStopped,     // stop requested; best full cover so far (at worst greedy's)
-    kNoColumns,   // no column at all while some demand is positive (not reachable:
-                  // demand only counts coverable elements; kept for safety)
+    kOptimal,    // count == lower bound
+    kFeasible,   // a full cover found, bound below it (time limit / round limit)
+    kStopped,    // stop requested; best full cover so far (at worst greedy's)
+    kNoColumns,  // no column at all while some demand is positive (not reachable:
+                 // demand only counts coverable elements; kept for safety)
   };
   Status status = Status::kFeasible;
   // Chosen column indices, ascending; a column appears up to max_uses times.
   // Covers every element its demand (CoverDemand) asks for.
   std::vector<int> chosen;
-  int count = 0;                 // chosen.size()
-  int greedy_count = 0;          // greedy's count (the first upper bound)
-  int lower_bound = 0;           // proven: no cover with fewer columns exists
-  int trivial_lower_bound = 0;   // ceil(sum demand / largest column), included above
-  size_t uncoverable = 0;        // required elements no column covers
-  size_t short_of_k = 0;         // required elements that cannot reach k
-  size_t rows_used = 0;          // rows of the last ILP
+  int count = 0;                   // chosen.size()
+  int greedy_count = 0;            // greedy's count (the first upper bound)
+  int lower_bound = 0;             // proven: no cover with fewer columns exists
+  int trivial_lower_bound = 0;     // ceil(sum demand / largest column), included above
+  size_t uncoverable = 0;          // required elements no column covers
+  size_t short_of_k = 0;           // required elements that cannot reach k
+  size_t rows_used = 0;            // rows of the last ILP
   std::vector<size_t> final_rows;  // the row set the ILP ended with (ascending)
-  int rounds = 0;                // ILP rounds solved
-  bool time_limited = false;     // a limit cut a solve short (timing-dependent)
+  int rounds = 0;                  // ILP rounds solved
+  bool time_limited = false;       // a limit cut a solve short (timing-dependent)
   double seconds = 0.0;
 };
 
@@ -118,7 +122,8 @@ SetCoverResult GreedyCover(const SetCoverProblem& problem);
 // (phase "greedy", "ilp") go to `progress` from the calling thread; `stop` may be
 // null. Never returns a partial cover: if the ILP does not finish, the best full
 // cover found (at worst greedy's) is returned with the best proven bound.
-SetCoverResult SolveSetCover(const SetCoverProblem& problem, const SetCoverOptions& options,
+SetCoverResult SolveSetCover(const SetCoverProblem& problem,
+                             const SetCoverOptions& options,
                              const StopToken* stop = nullptr,
                              const ProgressSink& progress = nullptr);
 
@@ -131,14 +136,14 @@ namespace detail {
 // One ILP over a subset of rows, all columns (after merging columns identical on
 // those rows and, for k = 1, dropping dominated ones). Exposed for tests.
 struct RowIlpResult {
-  bool solved = false;         // CBC returned a solution
-  bool optimal = false;        // proven optimal on these rows
-  double bound = 0.0;          // CBC's best possible objective (valid lower bound)
-  std::vector<int> chosen;     // original column indices (with repeats)
+  bool solved = false;      // CBC returned a solution
+  bool optimal = false;     // proven optimal on these rows
+  double bound = 0.0;       // CBC's best possible objective (valid lower bound)
+  std::vector<int> chosen;  // original column indices (with repeats)
   // lp_only: the LP solution as (representative original column, value).
   std::vector<std::pair<int, double>> fractional;
-  size_t distinct_columns = 0; // ILP variables after merging
-  size_t rows_kept = 0;        // rows left after removing implied (dominated) ones
+  size_t distinct_columns = 0;  // ILP variables after merging
+  size_t rows_kept = 0;         // rows left after removing implied (dominated) ones
 };
 RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>& demand,
                          const std::vector<size_t>& rows, const std::vector<int>& start,
@@ -153,18 +158,20 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
 // state seen, sorted.
 struct LocalSearchOptions {
   int64_t max_iterations = 20000;  // row-weighting iterations
+  int64_t max_work = 0;            // word operations of the weighted phase, 0 = no cap
   uint64_t seed = 1;
   double time_limit_s = 10.0;
 };
 struct LocalSearchResult {
   std::vector<int> chosen;
-  size_t unmet = 0;   // elements short of their demand
-  int swaps = 0;      // moves made (descent + weighted)
-  int kicks = 0;      // moves of the weighted phase
+  size_t unmet = 0;  // elements short of their demand
+  int swaps = 0;     // moves made (descent + weighted)
+  int kicks = 0;     // moves of the weighted phase
 };
 LocalSearchResult SwapLocalSearch(const SetCoverProblem& problem,
                                   const std::vector<int>& demand, std::vector<int> chosen,
-                                  const LocalSearchOptions& options, const StopToken* stop);
+                                  const LocalSearchOptions& options,
+                                  const StopToken* stop);
 
 }  // namespace detail
 
