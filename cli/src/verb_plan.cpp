@@ -179,6 +179,18 @@ class ProgressLog {
   std::ofstream file_;
 };
 
+// docs/layout-format.md: `scene` is relative to the layout file, so the pair
+// stays valid when the folder moves (absolute when no relative path exists).
+std::string SceneRelativeToLayout(const std::string& scene_path,
+                                  const std::string& layout_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path scene_abs = fs::absolute(scene_path, ec).lexically_normal();
+  const fs::path out_dir = fs::absolute(layout_path, ec).parent_path().lexically_normal();
+  const fs::path rel = scene_abs.lexically_relative(out_dir);
+  return rel.empty() ? scene_abs.string() : rel.string();
+}
+
 int RunPlan(const PlanArgs& a) {
   if (a.method != "setcover" && a.method != "paper")
     throw geometry::InputError(
@@ -248,7 +260,14 @@ int RunPlan(const PlanArgs& a) {
     o.threads = a.threads;
     if (std::string e = o.validate(); !e.empty())
       throw geometry::InputError("", 0, "plan options", e);
-    summary = layout::PlanSetCover(scene, engine, o, *stop, sink);
+    // Checkpoints: each better grid cover is written (atomically) to the output
+    // at once, so a killed run still leaves its best complete layout.
+    const layout::LayoutSink checkpoint = [&](const layout::Layout& cover) {
+      layout::Layout saved = cover;
+      saved.scene = SceneRelativeToLayout(a.scene_path, a.output);
+      layout::SaveLayout(saved, a.output);
+    };
+    summary = layout::PlanSetCover(scene, engine, o, *stop, sink, checkpoint);
   }
   line.Finish();
 
@@ -264,18 +283,7 @@ int RunPlan(const PlanArgs& a) {
       PrintText(summary, a, face);
     return kExitNotMet;
   }
-  // docs/layout-format.md: `scene` is relative to the layout file, so the pair
-  // stays valid when the folder moves (or absolute when no relative path exists).
-  {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path scene_abs = fs::absolute(a.scene_path, ec);
-    const fs::path out_dir = fs::absolute(a.output, ec).parent_path();
-    fs::path rel =
-        scene_abs.lexically_normal().lexically_relative(out_dir.lexically_normal());
-    summary.layout.scene =
-        rel.empty() ? scene_abs.lexically_normal().string() : rel.string();
-  }
+  summary.layout.scene = SceneRelativeToLayout(a.scene_path, a.output);
   layout::SaveLayout(summary.layout, a.output);
   if (a.json)
     PrintJson(summary, a, face);

@@ -998,7 +998,7 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
 
 SetCoverResult SolveSetCover(const SetCoverProblem& problem,
                              const SetCoverOptions& options_in, const StopToken* stop,
-                             const ProgressSink& progress) {
+                             const ProgressSink& progress, const CoverSink& on_cover) {
   const auto t0 = Clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(options_in.time_limit_s));
@@ -1035,6 +1035,7 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
     if (cover.size() < r.chosen.size()) {
       std::sort(cover.begin(), cover.end());
       r.chosen = std::move(cover);
+      if (on_cover) on_cover(r.chosen);
     }
   };
   auto local_search = [&](std::vector<int> start, uint64_t salt) {
@@ -1050,6 +1051,7 @@ SetCoverResult SolveSetCover(const SetCoverProblem& problem,
   if (r.chosen.empty() && d.active.any())
     return finish(SetCoverResult::Status::kNoColumns);
   r.count = r.greedy_count = static_cast<int>(r.chosen.size());
+  if (on_cover && !r.chosen.empty()) on_cover(r.chosen);
   report("greedy");
   if (r.lower_bound >= r.count) return finish(SetCoverResult::Status::kOptimal);
 

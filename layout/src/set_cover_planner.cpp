@@ -58,7 +58,7 @@ std::string SetCoverPlanOptions::validate() const {
 PlanSummary PlanSetCover(const geometry::Scene& scene,
                          const coverage::CoverageEngine& engine,
                          const SetCoverPlanOptions& options, const StopToken& stop,
-                         const ProgressSink& progress) {
+                         const ProgressSink& progress, const LayoutSink& checkpoint) {
   if (std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("setcover options: " + e);
   if (scene.rails.empty())
@@ -144,7 +144,18 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   SetCoverOptions cover;
   cover.seed = options.seed;
   cover.time_limit_s = options.ilp_time_limit_s;
-  const SetCoverResult result = SolveSetCover(problem, cover, &stop, report);
+  const CoverSink on_cover = [&](const std::vector<int>& chosen) {
+    if (!checkpoint) return;
+    std::vector<RailCameraState> cover_states;
+    for (int j : chosen)
+      cover_states.push_back({scene.rails[candidates[j].rail].id(), candidates[j].state});
+    Layout partial = LayoutFromRailStates(scene, cover_states);
+    partial.metadata.method = "setcover";
+    partial.metadata.seed = options.seed;
+    partial.metadata.notes = "checkpoint: grid selection in progress";
+    checkpoint(partial);
+  };
+  const SetCoverResult result = SolveSetCover(problem, cover, &stop, report, on_cover);
   std::vector<RailCameraState> states;
   for (int j : result.chosen)
     states.push_back({scene.rails[candidates[j].rail].id(), candidates[j].state});

@@ -1,6 +1,7 @@
 // `vantage plan SCENE -o LAYOUT`: the written layout passes `vantage check`, names
 // its scene relative to itself, is byte-identical for the same seed, and Ctrl-C
-// (SIGINT) stops the run cleanly with the best complete layout written.
+// (SIGINT) stops the run cleanly with the best complete layout written; a killed
+// run leaves its last checkpoint.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -70,17 +71,14 @@ TEST_F(Plan, BadOptionsExitTwoAndWriteNothing) {
   EXPECT_FALSE(std::filesystem::exists(layout));
 }
 
-// Runs `vantage plan` on the seed lab with a long budget for the continuous bound,
-// waits until its log shows a complete cover, sends SIGINT, and expects a clean
-// stop with that cover written.
-TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
-  const std::string scene =
+// A background `vantage plan` of the seed lab with a long budget for the
+// continuous bound (so it is still running when signalled), stdout and stderr to
+// `out`, JSON-lines progress to `log`.
+pid_t StartSeedLabPlan(const std::string& layout, const std::string& log,
+                       const std::string& out) {
+  static const std::string scene =
       std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
-  const std::string layout = dir_ / "out/stopped.json";
-  const std::string log = dir_ / "plan.jsonl";
-  const std::string out = dir_ / "plan.out";
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
     const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
@@ -90,14 +88,26 @@ TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  // A complete cover exists once the greedy phase has logged a camera count.
-  bool covered = false;
+  return pid;
+}
+
+// Waits (up to 5 min) until the log shows `phase`; false on time-out.
+bool WaitForPhase(const std::string& log, const std::string& phase) {
   const auto t0 = std::chrono::steady_clock::now();
-  while (!covered && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5)) {
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5)) {
+    if (ReadFile(log).find("\"phase\": \"" + phase) != std::string::npos) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    covered = ReadFile(log).find("\"phase\": \"ilp\"") != std::string::npos;
   }
-  ASSERT_TRUE(covered) << ReadFile(out);
+  return false;
+}
+
+// SIGINT once a complete cover exists (the ILP phase follows greedy's cover): a
+// clean stop with that cover written.
+TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
+  const std::string layout = dir_ / "out/stopped.json", out = dir_ / "plan.out";
+  const pid_t pid = StartSeedLabPlan(layout, dir_ / "plan.jsonl", out);
+  ASSERT_GE(pid, 0);
+  ASSERT_TRUE(WaitForPhase(dir_ / "plan.jsonl", "ilp")) << ReadFile(out);
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
@@ -116,6 +126,26 @@ TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
     ++files;
   }
   EXPECT_EQ(files, 1);
+}
+
+// A run killed outright (SIGKILL: no handler runs) still leaves the checkpoint of
+// its best grid cover, a complete layout that `vantage check` accepts.
+TEST_F(Plan, KilledRunLeavesItsCheckpoint) {
+  const std::string layout = dir_ / "out/killed.json", out = dir_ / "killed.out";
+  const pid_t pid = StartSeedLabPlan(layout, dir_ / "killed.jsonl", out);
+  ASSERT_GE(pid, 0);
+  ASSERT_TRUE(WaitForPhase(dir_ / "killed.jsonl", "bound")) << ReadFile(out);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const std::string scene =
+      std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
+  const CliResult check = RunVantage({"check", scene, layout, "--json"}, dir_);
+  ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_EQ(nlohmann::json::parse(check.out)["uncovered"], 0);
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(layout))["metadata"]["notes"],
+            "checkpoint: grid selection in progress");
 }
 
 }  // namespace

@@ -61,17 +61,16 @@ int ExhaustiveOptimum(const SetCoverProblem& p, int max_size) {
   const int n = static_cast<int>(col.size());
   for (int size = 0; size <= max_size; ++size) {
     bool found = false;
-    std::function<void(int, int, uint64_t, uint64_t)> rec = [&](int from, int left,
-                                                              uint64_t once,
-                                                              uint64_t twice) {
-      if (found) return;
-      if (left == 0) {
-        found = (need1 & ~once) == 0 && (need2 & ~twice) == 0;
-        return;
-      }
-      for (int j = from; j < n && !found; ++j)
-        rec(j + 1, left - 1, once | col[j], twice | (once & col[j]));
-    };
+    std::function<void(int, int, uint64_t, uint64_t)> rec =
+        [&](int from, int left, uint64_t once, uint64_t twice) {
+          if (found) return;
+          if (left == 0) {
+            found = (need1 & ~once) == 0 && (need2 & ~twice) == 0;
+            return;
+          }
+          for (int j = from; j < n && !found; ++j)
+            rec(j + 1, left - 1, once | col[j], twice | (once & col[j]));
+        };
     rec(0, size, 0, 0);
     if (found) return size;
   }
@@ -90,7 +89,8 @@ SetCoverProblem RectangleProblem(uint64_t seed, int w, size_t n) {
     Bitset b(p.num_elements);
     const int x0 = pos(rng), y0 = pos(rng), sx = size(rng), sy = size(rng);
     for (int y = y0; y < std::min(w, y0 + sy); ++y)
-      for (int x = x0; x < std::min(w, x0 + sx); ++x) b.Set(static_cast<size_t>(y * w + x));
+      for (int x = x0; x < std::min(w, x0 + sx); ++x)
+        b.Set(static_cast<size_t>(y * w + x));
     p.columns.push_back(b);
   }
   return p;
@@ -152,13 +152,19 @@ TEST(SetCover, GreedyTiesGoToTheLowestIndex) {
   EXPECT_EQ(GreedyCover(p).chosen, (std::vector<int>{0}));
 }
 
+// Greedy trap: the halves A = {0..5}, B = {6..11} cover everything, but greedy
+// takes the bait C = {0,1,2,6,7,8,9} (7 elements), then D = {3,4,10,11}, then A
+// for {5}; every one of the three is needed afterwards.
+SetCoverProblem GreedyTrap() {
+  return MakeProblem(12, {{0, 1, 2, 3, 4, 5},
+                          {6, 7, 8, 9, 10, 11},
+                          {0, 1, 2, 6, 7, 8, 9},
+                          {3, 4, 10, 11},
+                          {5}});
+}
+
 TEST(SetCover, IlpFindsTheOptimumGreedyMisses) {
-  // Greedy trap: the halves A = {0..5}, B = {6..11} cover everything, but
-  // greedy takes the bait C = {0,1,2,6,7,8,9} (7 elements), then D =
-  // {3,4,10,11}, then A for {5}; every one of the three is needed afterwards.
-  const SetCoverProblem p = MakeProblem(
-      12, {{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9, 10, 11}, {0, 1, 2, 6, 7, 8, 9},
-           {3, 4, 10, 11}, {5}});
+  const SetCoverProblem p = GreedyTrap();
   const SetCoverResult g = GreedyCover(p);
   EXPECT_EQ(g.count, 3);
   const SetCoverResult r = SolveSetCover(p, SmallRowOptions());
@@ -188,6 +194,34 @@ TEST(SetCover, IlpEqualsExhaustiveOnRandomInstances) {
     optimal_runs += r.status == SetCoverResult::Status::kOptimal;
   }
   EXPECT_EQ(optimal_runs, 40);
+}
+
+// Checkpoints: every cover handed out is full and smaller than the one before,
+// and the last is the result (the greedy trap: greedy's 3, then the ILP's 2).
+TEST(SetCover, CoverSinkGetsShrinkingFullCoversEndingWithTheResult) {
+  const SetCoverProblem trap = GreedyTrap();
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    SetCoverProblem p = seed == 1 ? trap : RandomProblem(seed, 40, 30, 0.3);
+    const CoverDemand d = ComputeDemand(p);
+    std::vector<std::vector<int>> covers;
+    SetCoverOptions o = SmallRowOptions();
+    o.seed = seed;
+    const SetCoverResult r =
+        SolveSetCover(p, o, nullptr, nullptr,
+                      [&](const std::vector<int>& chosen) { covers.push_back(chosen); });
+    ASSERT_FALSE(covers.empty()) << "seed " << seed;
+    for (size_t i = 0; i < covers.size(); ++i) {
+      EXPECT_TRUE(MeetsDemand(p, d, covers[i])) << "seed " << seed << " cover " << i;
+      if (i > 0) {
+        EXPECT_LT(covers[i].size(), covers[i - 1].size());
+      }
+    }
+    EXPECT_EQ(covers.back(), r.chosen) << "seed " << seed;
+    if (seed == 1) {
+      EXPECT_EQ(covers.front().size(), 3u);  // greedy's
+      EXPECT_EQ(covers.back().size(), 2u);
+    }
+  }
 }
 
 TEST(SetCover, MultiCoverEqualsExhaustive) {

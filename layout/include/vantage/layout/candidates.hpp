@@ -23,14 +23,14 @@
 namespace vantage::layout {
 
 struct CandidateGridOptions {
-  double s_step_m = 0.1;            // m along each rail
+  double s_step_m = 0.1;                 // m along each rail
   double pitch_step_rad = 0.0872664626;  // 5 deg
   double yaw_step_rad = 0.0872664626;    // 5 deg
-  bool include_vertices = true;     // add s at every interior rail vertex
+  bool include_vertices = true;          // add s at every interior rail vertex
   // Only one pitch (the middle of the bounds): for tests where pitch does not
   // matter (the paper's horizontal face test).
   bool single_pitch = false;
-  std::string validate() const;     // empty = OK
+  std::string validate() const;  // empty = OK
 };
 
 struct Candidate {
@@ -62,10 +62,9 @@ std::vector<geometry::Pose> CandidatePoses(const geometry::Scene& scene,
 // between chunks from the calling thread. Returns fewer sets than poses only
 // when stopped (the caller must then not use them). Parallel (the engine's
 // VisibleMany).
-std::vector<coverage::Bitset> CandidateVisibility(const coverage::CoverageEngine& engine,
-                                                  const std::vector<geometry::Pose>& poses,
-                                                  const StopToken* stop = nullptr,
-                                                  const ProgressSink& progress = nullptr);
+std::vector<coverage::Bitset> CandidateVisibility(
+    const coverage::CoverageEngine& engine, const std::vector<geometry::Pose>& poses,
+    const StopToken* stop = nullptr, const ProgressSink& progress = nullptr);
 
 // coverage::FaceVisible of every pose, parallel over poses (TBB, `threads`: 0 =
 // all), same stop/progress contract (phase "candidates").

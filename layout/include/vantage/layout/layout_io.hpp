@@ -22,7 +22,8 @@ Layout FromJson(const std::string& json_text, const std::string& name_for_messag
 
 // The file text of `layout` (version kCurrentVersion, 2-space indent, newline at
 // the end). Metres are written exactly (shortest text that reads back to the same
-// double); degrees rounded to 1e-9 deg, so angles read back within 2e-11 rad. Throws std::invalid_argument when ValidateLayout(layout) is not empty.
+// double); degrees rounded to 1e-9 deg, so angles read back within 2e-11 rad. Throws
+// std::invalid_argument when ValidateLayout(layout) is not empty.
 std::string ToJson(const Layout& layout);
 
 // Writes ToJson(layout) to `path` atomically (temp file in the same folder, then

@@ -40,14 +40,18 @@ class StopToken {
 
 // One progress event; optimisers call the sink from the calling thread only.
 struct Progress {
-  std::string phase;         // e.g. "candidates", "greedy", "ilp", "add", "readjust"
-  int cameras = 0;           // cameras in the current best layout
-  size_t uncovered = 0;      // elements the current best layout leaves uncovered
-  int lower_bound = 0;       // best proven bound on the camera count (0 = none yet)
-  double fraction = -1.0;    // progress of this phase in [0, 1]; < 0 = unknown
+  std::string phase;       // e.g. "candidates", "greedy", "ilp", "add", "readjust"
+  int cameras = 0;         // cameras in the current best layout
+  size_t uncovered = 0;    // elements the current best layout leaves uncovered
+  int lower_bound = 0;     // best proven bound on the camera count (0 = none yet)
+  double fraction = -1.0;  // progress of this phase in [0, 1]; < 0 = unknown
   double elapsed_s = 0.0;
 };
 using ProgressSink = std::function<void(const Progress&)>;
+
+// Receives each new best complete layout of a long plan, from the planner's
+// thread: a checkpoint to save, so that a killed run keeps its best result.
+using LayoutSink = std::function<void(const Layout&)>;
 
 // What every planner returns. `layout` is always a complete layout when
 // `status == kComplete`; after a stop it is the best full layout found (or the
@@ -57,18 +61,18 @@ struct PlanSummary {
   Status status = Status::kIncomplete;
   Layout layout;
   int cameras = 0;
-  int lower_bound = 0;              // proven minimum over the candidate grid (0 = none)
-  int continuous_lower_bound = 0;   // proven minimum for the continuous problem (0 = none)
-  bool optimal_for_grid = false;    // cameras == lower_bound for the candidate grid
-  size_t elements = 0;              // points (or face elements) required
-  size_t uncovered = 0;             // required elements no camera covers (exact model)
-  size_t uncoverable = 0;           // elements no candidate at all can cover
-  uint64_t sum_n = 0;               // sum over points of n(P)
-  double min_margin_m = 0.0;        // smallest inward margin of a covered point (m)
-  double min_margin_deg = 0.0;      // the same as an angle at the binding point's depth
+  int lower_bound = 0;             // proven minimum over the candidate grid (0 = none)
+  int continuous_lower_bound = 0;  // proven minimum for the continuous problem (0 = none)
+  bool optimal_for_grid = false;   // cameras == lower_bound for the candidate grid
+  size_t elements = 0;             // points (or face elements) required
+  size_t uncovered = 0;            // required elements no camera covers (exact model)
+  size_t uncoverable = 0;          // elements no candidate at all can cover
+  uint64_t sum_n = 0;              // sum over points of n(P)
+  double min_margin_m = 0.0;       // smallest inward margin of a covered point (m)
+  double min_margin_deg = 0.0;     // the same as an angle at the binding point's depth
   double seconds = 0.0;
   std::string method;
-  std::vector<std::string> notes;   // human-readable remarks for the summary
+  std::vector<std::string> notes;  // human-readable remarks for the summary
 };
 
 const char* ToString(PlanSummary::Status status);

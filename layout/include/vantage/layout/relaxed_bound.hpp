@@ -37,17 +37,17 @@ struct StateCellOptions {
   double s_step_m = 0.1;                 // longest s interval of a cell
   double pitch_step_rad = 0.0872664626;  // 5 deg: widest pitch interval
   double yaw_step_rad = 0.0872664626;    // 5 deg: widest yaw-offset interval
-  bool single_pitch = false;  // one pitch interval over the whole range (pitch
-                              // does not matter: the horizontal face test)
-  std::string validate() const;  // empty = OK
+  bool single_pitch = false;             // one pitch interval over the whole range (pitch
+                                         // does not matter: the horizontal face test)
+  std::string validate() const;          // empty = OK
 };
 
 struct StateCell {
-  int rail = 0;                          // index into scene.rails
-  double s_lo = 0.0, s_hi = 0.0;         // m
-  double pitch_lo = 0.0, pitch_hi = 0.0; // rad
-  double yaw_lo = 0.0, yaw_hi = 0.0;     // rad (offset)
-  geometry::RailState centre;            // the interval midpoints
+  int rail = 0;                           // index into scene.rails
+  double s_lo = 0.0, s_hi = 0.0;          // m
+  double pitch_lo = 0.0, pitch_hi = 0.0;  // rad
+  double yaw_lo = 0.0, yaw_hi = 0.0;      // rad (offset)
+  geometry::RailState centre;             // the interval midpoints
   // Sup over the cell's poses of the rotation angle between the pose and the
   // centre pose (rad): half the pitch width + half the yaw width + the largest
   // change of the rail's base yaw (Rail::BaseYawAt) over the s interval.
@@ -73,9 +73,9 @@ std::vector<StateCell> MakeStateCells(const geometry::Scene& scene,
 // pose of a cell: the four side planes and the optical axis (which the depth
 // planes are perpendicular to).
 struct PlaneWidening {
-  double left = 0.0, right = 0.0;   // the +y and -y side planes
-  double top = 0.0, bottom = 0.0;   // the +z and -z side planes
-  double axis = 0.0;                // the optical axis (near and far planes)
+  double left = 0.0, right = 0.0;  // the +y and -y side planes
+  double top = 0.0, bottom = 0.0;  // the +z and -z side planes
+  double axis = 0.0;               // the optical axis (near and far planes)
   // Any rotation by an angle <= r_a turns every plane by <= r_a.
   static PlaneWidening Uniform(double r_a);
 };
@@ -108,16 +108,16 @@ class RelaxedFov {
   // Constants of the test (see Contains).
   struct Plane {
     double nx = 0.0, ny = 0.0, nz = 0.0;  // unit normal, camera frame, inward
-    double threshold = 0.0;  // m' cos w - r_t - slack
-    double sin_w = 0.0;      // subtracted times min(|p| + r_t, rho_max)
+    double threshold = 0.0;               // m' cos w - r_t - slack
+    double sin_w = 0.0;                   // subtracted times min(|p| + r_t, rho_max)
   };
   struct Coeffs {
     bool norm_only = false;  // the axis widening >= pi/2: only the |p| range
     bool planar = false;
-    double rho_max = 0.0;    // max |q| over the FOV
+    double rho_max = 0.0;  // max |q| over the FOV
     double r_t = 0.0;
-    Plane planes[4];         // left, right, top, bottom (planar: left, right)
-    double x_lo = 0.0, x_hi = 0.0;        // p_x range
+    Plane planes[4];                // left, right, top, bottom (planar: left, right)
+    double x_lo = 0.0, x_hi = 0.0;  // p_x range
     double norm_lo = 0.0, norm_hi = 0.0;  // |p| range
   };
   const Coeffs& coeffs() const { return c_; }
@@ -128,8 +128,9 @@ class RelaxedFov {
 
 // Relaxed set of one cell over ROI points (relaxed 3-D FOV, no occlusion).
 coverage::Bitset RelaxedVisible(const coverage::RoiSamples& roi,
-                                const geometry::FovLimits& fov, const geometry::Pose& centre,
-                                const PlaneWidening& w, double r_t);
+                                const geometry::FovLimits& fov,
+                                const geometry::Pose& centre, const PlaneWidening& w,
+                                double r_t);
 
 // Relaxed set of one cell over face elements: the position test relaxed as
 // above (3-D with `w` for kFov3d; planar with Uniform(r_yaw) for kHorizontal),
@@ -143,7 +144,7 @@ coverage::Bitset RelaxedFaceVisible(const coverage::FaceElements& elements,
                                     double r_yaw, double r_t, coverage::FaceFovTest test);
 
 struct ContinuousBoundOptions {
-  StateCellOptions cells;       // the cell grid (default: the candidate grid's steps)
+  StateCellOptions cells;  // the cell grid (default: the candidate grid's steps)
   // ILP of the relaxed cover (its time limit, seed). The swap search finds
   // small relaxed covers, which end the ILP rounds as soon as the bound meets
   // them.
@@ -151,27 +152,27 @@ struct ContinuousBoundOptions {
   // The best known layout size (e.g. the grid's count): the bound cannot
   // exceed it, so its ILP stops there. 0 = unknown.
   int known_upper_bound = 0;
-  int threads = 0;              // TBB threads for the relaxed sets, 0 = all
+  int threads = 0;  // TBB threads for the relaxed sets, 0 = all
   std::string validate() const;
 };
 
 struct ContinuousBound {
-  int bound = 0;               // no layout with fewer cameras meets the demand
-  bool valid = false;          // computed to the end (not stopped)
-  bool ilp_optimal = false;    // the relaxed ILP was solved to optimality
-  int relaxed_cover = 0;       // size of the best relaxed cover found (>= bound)
-  int trivial_bound = 0;       // ceil(total demand / largest relaxed set)
+  int bound = 0;             // no layout with fewer cameras meets the demand
+  bool valid = false;        // computed to the end (not stopped)
+  bool ilp_optimal = false;  // the relaxed ILP was solved to optimality
+  int relaxed_cover = 0;     // size of the best relaxed cover found (>= bound)
+  int trivial_bound = 0;     // ceil(total demand / largest relaxed set)
   size_t cells = 0;
-  double max_rotation_rad = 0.0;   // the largest plane widening and translation
-                                   // radius over the cells, for the report
+  double max_rotation_rad = 0.0;  // the largest plane widening and translation
+                                  // radius over the cells, for the report
   double max_translation_m = 0.0;
   double seconds = 0.0;
 };
 
 // What the elements are: ROI points (3-D test) or face elements.
 struct BoundElements {
-  const coverage::RoiSamples* roi = nullptr;          // point mode
-  const coverage::FaceElements* faces = nullptr;      // face mode
+  const coverage::RoiSamples* roi = nullptr;      // point mode
+  const coverage::FaceElements* faces = nullptr;  // face mode
   double face_max_angle_rad = 0.0;
   coverage::FaceFovTest face_test = coverage::FaceFovTest::kFov3d;
 };

@@ -118,14 +118,21 @@ const char* ToString(SetCoverResult::Status status);
 // taken column) and every planner needs its full cover as a fallback.
 SetCoverResult GreedyCover(const SetCoverProblem& problem);
 
+// Receives each new best full cover (sorted column indices), from the calling
+// thread, as soon as it is found: for checkpoints of long solves.
+using CoverSink = std::function<void(const std::vector<int>& chosen)>;
+
 // Greedy, then exact ILP with lazy rows (see the file comment). Progress events
 // (phase "greedy", "ilp") go to `progress` from the calling thread; `stop` may be
 // null. Never returns a partial cover: if the ILP does not finish, the best full
-// cover found (at worst greedy's) is returned with the best proven bound.
+// cover found (at worst greedy's) is returned with the best proven bound. Every
+// cover handed to `on_cover` is full and smaller than the one before; the last
+// one is the result's.
 SetCoverResult SolveSetCover(const SetCoverProblem& problem,
                              const SetCoverOptions& options,
                              const StopToken* stop = nullptr,
-                             const ProgressSink& progress = nullptr);
+                             const ProgressSink& progress = nullptr,
+                             const CoverSink& on_cover = nullptr);
 
 // True when `chosen` meets every element's demand (brute-force check).
 bool MeetsDemand(const SetCoverProblem& problem, const CoverDemand& demand,

@@ -63,10 +63,12 @@ struct SetCoverPlanOptions {
 // time limits, uncoverable elements are statuses and notes). Throws
 // std::invalid_argument when options.validate() fails or the scene has no rails.
 // Progress phases: "candidates", "greedy", "ilp", "bound-sets", "bound",
-// "refine", "check".
+// "refine", "check". `checkpoint` gets every new best cover of the grid
+// selection as a layout (full over the coverable elements, not yet refined).
 PlanSummary PlanSetCover(const geometry::Scene& scene,
                          const coverage::CoverageEngine& engine,
                          const SetCoverPlanOptions& options, const StopToken& stop,
-                         const ProgressSink& progress = {});
+                         const ProgressSink& progress = {},
+                         const LayoutSink& checkpoint = {});
 
 }  // namespace vantage::layout
