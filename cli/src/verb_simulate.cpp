@@ -16,6 +16,7 @@
 #include "signals.hpp"
 #include "vantage/geometry/error.hpp"
 #include "vantage/geometry/scene_io.hpp"
+#include "vantage/geometry/units.hpp"
 #include "vantage/layout/layout_io.hpp"
 #include "vantage/runtime/simulation.hpp"
 #include "verbs.hpp"
@@ -30,6 +31,7 @@ struct SimulateArgs {
   std::string output = "simulation";
   std::string fusion = "kalman";
   std::string resolution = "320x240";
+  std::string calibration_error;  // "DEG,M"; empty = perfect calibration
   double duration_s = 0.0;
   uint64_t seed = 1;
   double camera_rate_hz = 30.0;
@@ -54,6 +56,18 @@ void ParseResolution(const std::string& text, int* w, int* h) {
   *h = b;
 }
 
+// "DEG,M" (both >= 0) -> radians and metres.
+void ParseCalibrationError(const std::string& text, double* angle_rad, double* shift_m) {
+  double deg = 0.0, m = 0.0;
+  char comma = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%lf%c%lf%c", &deg, &comma, &m, &extra) != 3 ||
+      comma != ',' || !(deg >= 0.0) || !(m >= 0.0))
+    throw geometry::InputError("simulate", 0, "--calibration-error",
+                               "expected DEG,METRES, both >= 0 (got " + text + ")");
+  *angle_rad = geometry::DegToRad(deg);
+  *shift_m = m;
+}
+
 int RunSimulate(const SimulateArgs& a) {
   runtime::SimulationOptions o;
   const std::optional<runtime::FusionMode> mode = runtime::ParseFusionMode(a.fusion);
@@ -62,6 +76,9 @@ int RunSimulate(const SimulateArgs& a) {
                                "expected paper or kalman (got " + a.fusion + ")");
   o.fusion.mode = *mode;
   ParseResolution(a.resolution, &o.image_width, &o.image_height);
+  if (!a.calibration_error.empty())
+    ParseCalibrationError(a.calibration_error, &o.calibration_angle_rad,
+                          &o.calibration_translation_m);
   o.duration_s = a.duration_s;
   o.seed = a.seed;
   o.camera_rate_hz = a.camera_rate_hz;
@@ -158,6 +175,11 @@ Verb AddSimulateVerb(CLI::App& app) {
   cmd->add_option("--goal-filter-hz", a->goal_filter_hz,
                   "rate at which eq. 9's w = 0.98 applies, Hz (30: time constant 1.7 s)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--calibration-error", a->calibration_error,
+                  "extrinsic calibration error per camera, uniform within +-DEG on yaw, "
+                  "pitch, roll and +-M per axis (e.g. 2,0.03: the paper's limits; "
+                  "default none)")
+      ->type_name("DEG,M");
   cmd->add_flag("--no-noise", a->no_noise,
                 "ideal depth and IMU (no Kinect noise, no drift)");
   cmd->add_flag("--no-plots", a->no_plots, "skip the SVG/PNG plots");

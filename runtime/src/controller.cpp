@@ -27,6 +27,7 @@ std::string ControllerOptions::validate() const {
   non_negative("base_thrust_n", base_thrust_n);
   non_negative("z_integral_limit_n", z_integral_limit_n);
   non_negative("z_integral_band_m", z_integral_band_m);
+  non_negative("max_speed_mps", max_speed_mps);
   if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * geometry::kPi))
     err << "max_tilt_rad must be in (0, pi/2) (got " << max_tilt_rad << "); ";
   if (!(max_yaw_rate > 0.0))
@@ -47,6 +48,7 @@ Controller::Controller(const ControllerOptions& options) : options_(options) {
 void Controller::Reset() {
   last_t_.reset();
   derivative_.setZero();
+  velocity_xy_.setZero();
   z_integral_ = 0.0;
 }
 
@@ -69,6 +71,8 @@ AttitudeCommand Controller::Update(const FlatPose& goal, const FlatPose& measure
     const double tau = options_.derivative_time_constant_s;
     const double a = tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0;
     derivative_ += a * (raw - derivative_);
+    velocity_xy_ +=
+        a * ((measured.position_world.head<2>() - last_xy_) / dt - velocity_xy_);
     // Integral with clamping anti-windup.
     if (options_.z_ki > 0.0 && std::abs(e_world.z()) < options_.z_integral_band_m) {
       const double limit = options_.z_integral_limit_n / options_.z_ki;
@@ -78,20 +82,36 @@ AttitudeCommand Controller::Update(const FlatPose& goal, const FlatPose& measure
   if (!last_t_ || dt > 0.0) {
     last_t_ = t;
     last_signal_ = signal;
+    last_xy_ = measured.position_world.head<2>();
   }
 
-  // Rotate x, y error and its rate into the quadrotor's heading frame.
+  // Horizontal PD in the world frame: kp e + kd e' = kd (v_ref - v) with
+  // v_ref = (e' + v) + (kp / kd) e, capped at max_speed_mps. (With the
+  // derivative on the measurement e' = -v and v_ref is the closing speed.)
+  const Eigen::Vector2d e_xy = e_world.head<2>();
+  const Eigen::Vector2d de_xy = derivative_.head<2>();
+  Eigen::Vector2d u_world = options_.xy_kp * e_xy + options_.xy_kd * de_xy;
+  if (options_.max_speed_mps > 0.0 && options_.xy_kd > 0.0) {
+    Eigen::Vector2d v_ref =
+        de_xy + velocity_xy_ + (options_.xy_kp / options_.xy_kd) * e_xy;
+    const double speed = v_ref.norm();
+    if (speed > options_.max_speed_mps) v_ref *= options_.max_speed_mps / speed;
+    u_world = options_.xy_kd * (v_ref - velocity_xy_);
+  }
+  // Rotate into the quadrotor's heading frame.
   const double c = std::cos(measured.yaw), s = std::sin(measured.yaw);
-  const double ex = c * e_world.x() + s * e_world.y();
-  const double ey = -s * e_world.x() + c * e_world.y();
-  const double dex = c * derivative_.x() + s * derivative_.y();
-  const double dey = -s * derivative_.x() + c * derivative_.y();
+  const double ux = c * u_world.x() + s * u_world.y();
+  const double uy = -s * u_world.x() + c * u_world.y();
 
   AttitudeCommand cmd;
+  // The tilt is clamped as a vector: clamping pitch and roll one by one would
+  // turn the thrust away from the error when both saturate.
   const double tilt = options_.max_tilt_rad;
+  const double norm = std::hypot(ux, uy);
+  const double scale = norm > tilt ? tilt / norm : 1.0;
   // Positive pitch (nose down) accelerates along +x; positive roll along -y.
-  cmd.pitch = std::clamp(options_.xy_kp * ex + options_.xy_kd * dex, -tilt, tilt);
-  cmd.roll = std::clamp(-(options_.xy_kp * ey + options_.xy_kd * dey), -tilt, tilt);
+  cmd.pitch = scale * ux;
+  cmd.roll = -scale * uy;
   cmd.yaw_rate = std::clamp(options_.yaw_kp * e_yaw + options_.yaw_kd * derivative_(3),
                             -options_.max_yaw_rate, options_.max_yaw_rate);
   cmd.thrust_n =

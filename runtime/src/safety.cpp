@@ -130,6 +130,8 @@ std::string SafetyOptions::validate() const {
   };
   non_negative("min_person_distance_m", min_person_distance_m);
   non_negative("retreat_extra_m", retreat_extra_m);
+  if (!(retreat_turn_rad >= 0.0 && retreat_turn_rad <= 3.1416))
+    err << "retreat_turn_rad must be in [0, pi] (got " << retreat_turn_rad << "); ";
   non_negative("geofence_margin_m", geofence_margin_m);
   non_negative("hover_after_lost_s", hover_after_lost_s);
   if (!(land_after_lost_s >= hover_after_lost_s))
@@ -279,8 +281,19 @@ SafetyOutput Safety::Update(const SafetyInput& in) {
   }
   const Eigen::Vector2d quad_offset = quad.position_world.head<2>() - person;
   if (quad_offset.norm() < dmin) {
-    g.position_world.head<2>() =
-        person + (dmin + options_.retreat_extra_m) * away(quad_offset);
+    // Out along the quadrotor's bearing, turned toward the goal's.
+    const Eigen::Vector2d out_dir = away(quad_offset);
+    const Eigen::Vector2d goal_dir = g.position_world.head<2>() - person;
+    double turn = 0.0;
+    if (goal_dir.norm() > 1e-9) {
+      const double delta = std::atan2(
+          out_dir.x() * goal_dir.y() - out_dir.y() * goal_dir.x(), out_dir.dot(goal_dir));
+      turn = std::clamp(delta, -options_.retreat_turn_rad, options_.retreat_turn_rad);
+    }
+    const double c = std::cos(turn), s = std::sin(turn);
+    const Eigen::Vector2d dir(c * out_dir.x() - s * out_dir.y(),
+                              s * out_dir.x() + c * out_dir.y());
+    g.position_world.head<2>() = person + (dmin + options_.retreat_extra_m) * dir;
     g.position_world.z() = std::max(g.position_world.z(), quad.position_world.z());
     out.goal_modified = true;
   }

@@ -153,6 +153,16 @@ std::string SimulationOptions::validate() const {
   if (!(low_pass_reference_hz > 0.0 && low_pass_reference_hz <= 1000.0))
     err << "low_pass_reference_hz must be in (0, 1000] (got " << low_pass_reference_hz
         << "); ";
+  if (!(calibration_angle_rad >= 0.0 && calibration_angle_rad <= 0.5))
+    err << "calibration_angle_rad must be in [0, 0.5] (got " << calibration_angle_rad
+        << "); ";
+  if (!(calibration_translation_m >= 0.0 && calibration_translation_m <= 1.0))
+    err << "calibration_translation_m must be in [0, 1] (got "
+        << calibration_translation_m << "); ";
+  for (const CameraOutage& c : camera_outages)
+    if (c.camera < 0 || !(c.from_s < c.to_s))
+      err << "camera_outages: need camera >= 0 and from_s < to_s (got camera " << c.camera
+          << ", " << c.from_s << " to " << c.to_s << " s); ";
   if (!(detection_match_m > 0.0))
     err << "detection_match_m must be > 0 (got " << detection_match_m << "); ";
   auto sub = [&](const char* name, const std::string& e) {
@@ -203,6 +213,10 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   if (const std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("SimulationOptions: " + e);
   if (layout.cameras.empty()) throw std::invalid_argument("the layout has no camera");
+  for (const SimulationOptions::CameraOutage& c : options.camera_outages)
+    if (c.camera >= static_cast<int>(layout.cameras.size()))
+      throw std::invalid_argument("camera_outages: camera " + std::to_string(c.camera) +
+                                  " is not in the layout");
   const auto wall_start = Clock::now();
   const std::clock_t cpu_start = std::clock();
   SimulationSummary summary;
@@ -287,6 +301,20 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
     quad_detectors.push_back(std::make_unique<QuadrotorDetector>(qd_options));
   }
   const geometry::FovLimits full_fov = scene.camera.FullFov();
+  // The poses the detectors believe (calibration error; own stream so that the
+  // camera phases and noise do not change with it).
+  std::vector<geometry::Pose> calibrated = poses;
+  if (options.calibration_angle_rad > 0.0 || options.calibration_translation_m > 0.0) {
+    std::mt19937_64 cal_rng(detail::MixKey(options.seed, 0xCAB));
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (geometry::Pose& p : calibrated) {
+      const double a = options.calibration_angle_rad;
+      const geometry::YawPitchRoll delta{a * u(cal_rng), a * u(cal_rng), a * u(cal_rng)};
+      const Eigen::Vector3d shift(u(cal_rng), u(cal_rng), u(cal_rng));
+      p.linear() = p.linear() * geometry::RotationFromYpr(delta);
+      p.translation() += options.calibration_translation_m * shift;
+    }
+  }
 
   // ---- tracker, goal chain, safety, control ------------------------------------------
   FusionOptions fusion = options.fusion;
@@ -300,9 +328,9 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   // The geofence is the simulated room (enclosure walls, floor, ceiling); the
   // safety margin keeps the goal 0.3 m off them. The ROI is not a fence: the
   // paper's path puts goals on its boundary (centre stand facing -pi).
-  const Geofence fence = Geofence::FromBox({world.inner_min.x(), world.inner_min.y(), 0.0},
-                                           {world.inner_max.x(), world.inner_max.y(),
-                                            world.ceiling_z});
+  const Geofence fence =
+      Geofence::FromBox({world.inner_min.x(), world.inner_min.y(), 0.0},
+                        {world.inner_max.x(), world.inner_max.y(), world.ceiling_z});
   Safety safety(options.safety, fence);
   Controller controller(options.controller);
 
@@ -358,6 +386,14 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
       const auto c1 = Clock::now();
       if (t_cam >= 0.0) render_t += c1 - c0;
       if (!frame) continue;
+      const bool out = std::any_of(
+          options.camera_outages.begin(), options.camera_outages.end(),
+          [&](const SimulationOptions::CameraOutage& c) {
+            return c.camera == static_cast<int>(cam) && frame->timestamp_s >= c.from_s &&
+                   frame->timestamp_s < c.to_s;
+          });
+      if (out) continue;
+      frame->world_T_camera = calibrated[cam];
       std::vector<Detection> dets = person_detectors[cam]->Detect(*frame);
       std::vector<Detection> q = quad_detectors[cam]->Detect(*frame);
       dets.insert(dets.end(), q.begin(), q.end());
@@ -532,6 +568,10 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
           << options.image_width << ", " << options.image_height
           << "], \"control_rate_hz\": " << options.control_rate_hz
           << ", \"noise\": " << (options.noise ? "true" : "false")
+          << ", \"calibration_error_deg\": "
+          << geometry::RadToDeg(options.calibration_angle_rad)
+          << ", \"calibration_error_m\": " << options.calibration_translation_m
+          << ", \"goal_filter_hz\": " << options.low_pass_reference_hz
           << ", \"stopped\": " << (summary.stopped ? "true" : "false")
           << ", \"simulated_s\": " << summary.simulated_s << "}}";
     const std::string metrics_path = JoinPath(options.output_dir, "metrics.json");

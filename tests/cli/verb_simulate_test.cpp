@@ -110,6 +110,17 @@ TEST_F(Simulate, BadInputExitsTwoAndWritesNothing) {
   const CliResult res = RunVantage(with("--resolution", "big"), dir_);
   EXPECT_EQ(res.exit_code, 2);
   EXPECT_THAT(res.err, HasSubstr("--resolution"));
+  for (const char* cal : {"2", "2,-0.1", "x,0.03", "2,0.03,1"}) {
+    const CliResult c = RunVantage(
+        [&] {
+          auto a = Args(out);
+          a.insert(a.end(), {"--calibration-error", cal});
+          return a;
+        }(),
+        dir_);
+    EXPECT_EQ(c.exit_code, 2) << cal;
+    EXPECT_THAT(c.err, HasSubstr("--calibration-error")) << cal;
+  }
   const CliResult rate = RunVantage(with("--camera-rate", "100"), dir_);
   EXPECT_EQ(rate.exit_code, 2);
   EXPECT_THAT(rate.err, HasSubstr("camera_rate_hz"));

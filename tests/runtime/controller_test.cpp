@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <random>
+#include <tuple>
 #include <vector>
 
 #include "vantage/geometry/units.hpp"
 #include "vantage/runtime/crazyflie_model.hpp"
+#include "vantage/runtime/goal.hpp"
 
 namespace vantage::runtime {
 namespace {
@@ -177,13 +181,52 @@ TEST(Controller, ZIntegralCompensatesBatterySag) {
   EXPECT_GT(final_error(0.0), 0.08);
 }
 
+// A 3 m diagonal jump (the paper path's re-goals are ~2 m; with a fast eq. 9
+// filter the goal arrives almost as a step): flown at the closing-speed cap,
+// straight, and braked without overshoot. Without the cap the PD builds up
+// more than 2 m/s (toward (kp / kd) e = 3.4 m/s) on saturated tilt.
+TEST(Controller, LargeJumpIsFlownAtTheSpeedLimitWithoutOvershoot) {
+  auto fly = [](double max_speed) {
+    CrazyflieModel model(QuietModel(),
+                         CrazyflieModel::Hovering(QuietModel(), {0, 0, 1}, 0.0));
+    ControllerOptions o;
+    o.max_speed_mps = max_speed;
+    Controller c(o);
+    const Eigen::Vector3d goal(2.1213, 2.1213, 1.0);
+    const double dt = 1.0 / kControlHz;
+    double top_speed = 0.0, overshoot = 0.0, off_line = 0.0;
+    for (int i = 0; i <= 10 * 30; ++i) {
+      FlatPose m = model.TruePose();
+      model.SetCommand(c.Update(FlatPose{goal, 0.0}, m, i * dt));
+      model.Advance(dt);
+      const Eigen::Vector3d p = model.state().position_world;
+      top_speed = std::max(top_speed, model.state().velocity_world.head<2>().norm());
+      const Eigen::Vector2d dir = goal.head<2>().normalized();
+      overshoot = std::max(overshoot, p.head<2>().dot(dir) - 3.0);
+      off_line = std::max(off_line, std::abs(p.x() - p.y()) / std::sqrt(2.0));
+    }
+    return std::tuple{top_speed, overshoot, off_line};
+  };
+  const auto [speed, overshoot, off_line] = fly(ControllerOptions{}.max_speed_mps);
+  EXPECT_LT(speed, 1.1 * ControllerOptions{}.max_speed_mps);
+  EXPECT_GT(speed, 0.9 * ControllerOptions{}.max_speed_mps);
+  EXPECT_LT(overshoot, 0.05);
+  EXPECT_LT(off_line, 0.02);  // straight: the tilt keeps the error's direction
+  const auto [free_speed, free_overshoot, free_off_line] = fly(0.0);
+  EXPECT_GT(free_speed, 2.0);
+  EXPECT_LT(free_off_line, 0.02);
+}
+
 TEST(Controller, CommandsAreClamped) {
   Controller c;
   const FlatPose here{{0, 0, 1}, 0};
   const AttitudeCommand cmd = c.Update(FlatPose{{100, -100, 50}, 3.0}, here, 0.0);
   const ControllerOptions& o = c.options();
-  EXPECT_DOUBLE_EQ(cmd.pitch, o.max_tilt_rad);
-  EXPECT_DOUBLE_EQ(cmd.roll, o.max_tilt_rad);  // -y error needs positive roll
+  // The tilt is clamped as a vector, keeping the error's direction: equal +x
+  // and -y errors give equal pitch and (positive) roll.
+  EXPECT_NEAR(std::hypot(cmd.pitch, cmd.roll), o.max_tilt_rad, 1e-12);
+  EXPECT_NEAR(cmd.pitch, o.max_tilt_rad / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(cmd.roll, o.max_tilt_rad / std::sqrt(2.0), 1e-12);
   EXPECT_DOUBLE_EQ(cmd.yaw_rate, o.max_yaw_rate);
   EXPECT_DOUBLE_EQ(cmd.thrust_n, o.max_thrust_n);
 }
@@ -203,6 +246,74 @@ TEST(Controller, DerivativeOnMeasurementAvoidsTheGoalKick) {
   EXPECT_NEAR(on_error.Update(goal, here, dt).pitch, std::min(0.35, 0.04 + 0.35 * 3.0),
               1e-12);
   EXPECT_NEAR(on_measurement.Update(goal, here, dt).pitch, 0.04, 1e-12);
+}
+
+// The closed loop of the simulator measures the quadrotor through the fused
+// track: a few ticks old and noisy. A 1 m step still settles without ringing
+// with two ticks (67 ms) of delay and 1 cm of white noise per axis.
+TEST(Controller, StepSettlesWithMeasurementDelayAndNoise) {
+  CrazyflieModel model(QuietModel(),
+                       CrazyflieModel::Hovering(QuietModel(), {0, 0, 1}, 0.0));
+  Controller c;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::deque<FlatPose> history;
+  Trace tr;
+  const double dt = 1.0 / kControlHz;
+  const FlatPose goal{{1.0, 0.0, 1.0}, 0.0};
+  for (int i = 0; i <= 8 * 30; ++i) {
+    history.push_back(model.TruePose());
+    if (history.size() > 3) history.pop_front();  // measurement 2 ticks old
+    FlatPose measured = history.front();
+    measured.position_world += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const AttitudeCommand cmd = c.Update(goal, measured, i * dt);
+    model.SetCommand(cmd);
+    tr.t.push_back(i * dt);
+    tr.pose.push_back(model.TruePose());
+    tr.cmd.push_back(cmd);
+    model.Advance(dt);
+  }
+  const StepMetrics m = Measure(tr, 0.0, 1.0, 0.05, X);
+  EXPECT_LT(m.overshoot, 0.10);
+  EXPECT_LT(m.settling_s, 4.0);
+  EXPECT_LT(std::abs(tr.pose.back().position_world.x() - 1.0), 0.03);
+}
+
+// Eq. 9 turns a goal step into an exponential approach; PD on the error (the
+// paper's controller) tracks that moving goal with almost no lag of its own, so
+// the quadrotor's error integral is within 10 % of the filter's own (in the
+// closed-loop simulation the re-goal transients are the filter's time
+// constant, not the controller's).
+// The derivative of the measurement instead lags by about kd / kp x speed.
+TEST(Controller, FilteredGoalStepAddsLittleLagToEquationNine) {
+  auto integrals = [](bool derivative_on_measurement) {
+    CrazyflieModel model(QuietModel(),
+                         CrazyflieModel::Hovering(QuietModel(), {0, 0, 1}, 0.0));
+    ControllerOptions o;
+    o.derivative_on_measurement = derivative_on_measurement;
+    Controller c(o);
+    GoalLowPass low_pass;  // w = 0.98 per 30 Hz tick: time constant 1.65 s
+    low_pass.Update(FlatPose{{0.0, 0.0, 1.0}, 0.0});
+    const FlatPose held{{2.0, 0.0, 1.0}, 0.0};
+    const double dt = 1.0 / kControlHz;
+    double filter_iae = 0.0, quad_iae = 0.0;
+    for (int i = 0; i <= 15 * 30; ++i) {
+      const FlatPose filtered = low_pass.Update(held);
+      FlatPose measured = model.TruePose();
+      measured.yaw = model.ImuYaw();
+      model.SetCommand(c.Update(filtered, measured, i * dt));
+      filter_iae += (held.position_world - filtered.position_world).norm() * dt;
+      quad_iae += (held.position_world - model.TruePose().position_world).norm() * dt;
+      model.Advance(dt);
+    }
+    return std::pair{filter_iae, quad_iae};
+  };
+  const auto [filter_iae, quad_iae] = integrals(false);
+  // The filter alone: 2 m x 1.65 s (discrete: -dt / ln 0.98).
+  EXPECT_NEAR(filter_iae, 2.0 * (-1.0 / 30.0 / std::log(0.98)), 0.05);
+  EXPECT_LT(quad_iae, 1.10 * filter_iae);  // measured: +6 %
+  const auto [unused, lagging_iae] = integrals(true);
+  EXPECT_GT(lagging_iae, 1.3 * filter_iae);
 }
 
 TEST(Controller, OptionsValidate) {

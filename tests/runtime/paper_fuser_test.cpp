@@ -141,6 +141,88 @@ TEST(PaperFuser, QuadrotorSeenByOneCameraIsNotConfirmedUntilASecondSeesIt) {
   EXPECT_EQ(quads[0].id, id);
 }
 
+// Camera dropout mid-run: two cameras watch a walking person (0.8 m/s) and a
+// confirmed quadrotor; camera 1 dies at t = 1 s, camera 0 goes blank at t = 2 s
+// and comes back. The paper's fuser has no motion model: the person's track
+// waits where it was last seen, so it survives a blank of 0.4 s (walked 0.32 m
+// + the 3:1 blend's lag of 3 x 0.8 / 30 = 0.08 m, inside the 0.5 m gate) but
+// not one of 0.6 s (0.56 m: a new track starts; `--fusion kalman` predicts
+// and keeps the id, KalmanFuser.CameraDropoutKeepsTheTrackAlive). The
+// quadrotor, seen by one camera after the dropout, stays confirmed (the
+// paper's flag stays true) with its id.
+struct DropoutRun {
+  std::vector<int> person_ids;  // distinct, in order of appearance
+  int quad_ids = 0;
+  bool quad_always_confirmed = true;
+  double max_person_error_m = 0.0;  // while camera 0 sees, away from the gap
+};
+
+DropoutRun RunDropout(double blank_s) {
+  PaperFuser fuser;
+  const Eigen::Vector3d p0(0.0, 1.0, 1.6), v(0.8, 0.0, 0.0);
+  const Eigen::Vector3d quad(1.0, 2.0, 1.2);
+  DropoutRun run;
+  std::vector<int> quad_ids;
+  for (int frame = 0; frame <= 120; ++frame) {
+    const double t = frame / 30.0;
+    const bool cam0 = t < 2.0 || t >= 2.0 + blank_s - 1e-9;
+    const bool cam1 = t < 1.0;
+    std::vector<Detection> s;
+    for (int cam : {0, 1}) {
+      if (!(cam == 0 ? cam0 : cam1)) continue;
+      s.push_back(Person(cam, t, p0 + v * t, 0.0));
+      s.push_back(Quad(cam, t, quad));
+    }
+    const std::vector<Track> out = fuser.Update(s, t);
+    for (const Track& tr : Live(out, ObjectKind::kPerson)) {
+      if (std::find(run.person_ids.begin(), run.person_ids.end(), tr.id) ==
+          run.person_ids.end())
+        run.person_ids.push_back(tr.id);
+      if (cam0 && tr.id == run.person_ids.back() && (t < 1.9 || t > 3.5))
+        run.max_person_error_m =
+            std::max(run.max_person_error_m, (tr.position_world - (p0 + v * t)).norm());
+    }
+    for (const Track& tr : Live(out, ObjectKind::kQuadrotor)) {
+      if (std::find(quad_ids.begin(), quad_ids.end(), tr.id) == quad_ids.end())
+        quad_ids.push_back(tr.id);
+      run.quad_always_confirmed &= tr.state == TrackState::kConfirmed;
+    }
+  }
+  run.quad_ids = static_cast<int>(quad_ids.size());
+  return run;
+}
+
+TEST(PaperFuser, CameraDropoutMidRunKeepsTheTracksWithinTheGate) {
+  const DropoutRun run = RunDropout(0.4);
+  EXPECT_EQ(run.person_ids.size(), 1u);
+  EXPECT_EQ(run.quad_ids, 1);
+  EXPECT_TRUE(run.quad_always_confirmed);
+  EXPECT_LT(run.max_person_error_m, 0.1);  // the blend's lag, 0.08 m
+}
+
+TEST(PaperFuser, DropoutBeyondTheGateStartsANewPersonTrack) {
+  const DropoutRun run = RunDropout(0.6);
+  EXPECT_EQ(run.person_ids.size(), 2u);  // no prediction across the gap
+  EXPECT_EQ(run.quad_ids, 1);            // the hovering quadrotor did not move
+  EXPECT_TRUE(run.quad_always_confirmed);
+  EXPECT_LT(run.max_person_error_m, 0.1);
+}
+
+// Longer than the timeout: the track goes and a new one starts with a new id.
+TEST(PaperFuser, DropoutLongerThanTheTimeoutStartsANewTrack) {
+  PaperFuser fuser;  // person_timeout_s = 1
+  const Eigen::Vector3d p(1.0, 1.0, 1.6);
+  std::vector<Detection> s = {Person(0, 0.0, p, 0.0)};
+  const int first = Live(fuser.Update(s, 0.0), ObjectKind::kPerson)[0].id;
+  const std::vector<Track> gone = fuser.Update({}, 1.5);
+  ASSERT_EQ(Deleted(gone).size(), 1u);
+  EXPECT_EQ(Deleted(gone)[0].id, first);
+  s = {Person(0, 1.6, p, 0.0)};
+  const std::vector<Track> again = Live(fuser.Update(s, 1.6), ObjectKind::kPerson);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_NE(again[0].id, first);
+}
+
 TEST(PaperFuser, UnconfirmedDetectionUnseenNextStepIsNoise) {
   PaperFuserOptions o;
   o.num_quadrotors = 2;

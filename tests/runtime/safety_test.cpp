@@ -95,8 +95,24 @@ TEST(Safety, RetreatsWhenTheQuadrotorIsTooClose) {
   o.retreat_extra_m = 0.3;
   Safety s(o, Room());
   const FlatPose quad{{2.6, 2.0, 1.9}, 0.0};  // 0.6 m east of the person
-  const FlatPose goal{{2.0, 3.5, 1.5}, 0.0};
-  const SafetyOutput out = s.Update(Seen(0.0, {2.0, 2.0, 1.6}, quad, goal));
+  const FlatPose goal{{2.0, 3.5, 1.5}, 0.0};  // north of the person
+  SafetyOutput out = s.Update(Seen(0.0, {2.0, 2.0, 1.6}, quad, goal));
+  // 1.3 m from the person, the east bearing turned 45 deg toward the goal's.
+  const double r = 1.3 / std::sqrt(2.0);
+  EXPECT_LT((out.goal.position_world - Eigen::Vector3d(2.0 + r, 2.0 + r, 1.9)).norm(),
+            1e-4)
+      << out.goal.position_world.transpose();
+  // A goal 20 deg off the quadrotor's bearing: turned all the way (20 deg).
+  const FlatPose near_goal{
+      {2.0 + 1.5 * std::cos(0.349), 2.0 - 1.5 * std::sin(0.349), 1.5}, 0.0};
+  out = s.Update(Seen(0.0, {2.0, 2.0, 1.6}, quad, near_goal));
+  EXPECT_NEAR(
+      std::atan2(out.goal.position_world.y() - 2.0, out.goal.position_world.x() - 2.0),
+      -0.349, 1e-9);
+  // retreat_turn_rad = 0: straight out along the person->quadrotor ray.
+  o.retreat_turn_rad = 0.0;
+  Safety straight(o, Room());
+  out = straight.Update(Seen(0.0, {2.0, 2.0, 1.6}, quad, goal));
   EXPECT_TRUE(out.goal.position_world.isApprox(Eigen::Vector3d(3.3, 2.0, 1.9)));
 }
 

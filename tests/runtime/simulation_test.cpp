@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -128,6 +129,64 @@ TEST(RunSimulationTest, SameSeedSameMetricsOtherSeedOtherLog) {
     const SimulationSummary c = RunSimulation(SeedLab(), SeedLabLayout(), o);
     EXPECT_NE(LogToCsv(a.log), LogToCsv(c.log));
   }
+}
+
+// Camera dropout mid-run: two of the five cameras deliver nothing from 3 s to
+// 7 s. The person and quadrotor tracks survive on the other three (no ID
+// switch, no time without a track), the detecting-camera count shows the
+// outage, and the quadrotor still holds the goal.
+TEST(RunSimulationTest, CameraDropoutMidRunKeepsTracking) {
+  SimulationOptions o = ShortRun(10.0);
+  o.plots = false;
+  o.camera_outages = {{0, 3.0, 7.0}, {2, 3.0, 7.0}};
+  const SimulationSummary s = RunSimulation(SeedLab(), SeedLabLayout(), o);
+  const SimulationMetrics& m = s.metrics;
+  int during_max = 0, before_max = 0;
+  for (const LogRow& r : s.log) {
+    const int n = r.person_cameras_detecting + r.quad_cameras_detecting;
+    if (r.time_s > 3.5 && r.time_s < 7.0) during_max = std::max(during_max, n);
+    if (r.time_s > 1.5 && r.time_s < 3.0) before_max = std::max(before_max, n);
+  }
+  EXPECT_LE(during_max, before_max - 2);  // the outage took cameras away
+  EXPECT_EQ(m.person.id_switches, 0);
+  EXPECT_EQ(m.quadrotor.id_switches, 0);
+  EXPECT_EQ(m.person.distinct_ids, 1);
+  EXPECT_EQ(m.quadrotor.distinct_ids, 1);
+  EXPECT_LT(m.person.time_without_track_s, 0.5);  // start-up only
+  EXPECT_LT(m.quadrotor.time_without_track_s, 0.5);
+  EXPECT_LT(m.final_goal_distance_m, 0.3);
+  EXPECT_LT(m.person.position_error.mean, 0.10);
+
+  SimulationOptions bad = o;
+  bad.camera_outages = {{7, 1.0, 2.0}};  // the layout has 5 cameras
+  EXPECT_THROW(RunSimulation(SeedLab(), SeedLabLayout(), bad), std::invalid_argument);
+  bad.camera_outages = {{1, 2.0, 1.0}};
+  EXPECT_NE(bad.validate().find("camera_outages"), std::string::npos);
+}
+
+// Extrinsic calibration error: the detectors back-project with poses off by
+// up to 2 deg and 3 cm (the paper's acceptance limits), so the fused head moves
+// off the truth by centimetres (2 deg at 3 m is 10 cm for one camera; the
+// fusion of several cameras averages part of it out); same seed, same error.
+TEST(RunSimulationTest, CalibrationErrorShiftsTheFusedHead) {
+  SimulationOptions o = ShortRun(3.0);
+  o.plots = false;
+  o.noise = false;
+  const SimulationSummary exact = RunSimulation(SeedLab(), SeedLabLayout(), o);
+  o.calibration_angle_rad = DegToRad(2.0);
+  o.calibration_translation_m = 0.03;
+  const SimulationSummary off = RunSimulation(SeedLab(), SeedLabLayout(), o);
+  const SimulationSummary again = RunSimulation(SeedLab(), SeedLabLayout(), o);
+  EXPECT_EQ(LogToCsv(off.log), LogToCsv(again.log));
+  std::cout << "head error: exact poses " << exact.metrics.person.position_error.mean
+            << " m, calibration error " << off.metrics.person.position_error.mean
+            << " m\n";
+  EXPECT_GT(off.metrics.person.position_error.mean,
+            exact.metrics.person.position_error.mean + 0.01);
+  EXPECT_LT(off.metrics.person.position_error.mean, 0.15);
+  SimulationOptions bad;
+  bad.calibration_angle_rad = -1.0;
+  EXPECT_NE(bad.validate().find("calibration_angle_rad"), std::string::npos);
 }
 
 TEST(RunSimulationTest, StopTokenEndsTheRunEarly) {

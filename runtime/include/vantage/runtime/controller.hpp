@@ -13,6 +13,14 @@
 // 30 Hz control rate (controller_test.cpp states the limits): 1 m in x or y,
 // no overshoot, inside 5 cm after 2.3 s; 0.5 m in z, 3.4 % overshoot, inside
 // 2.5 cm after 1.4 s; 90 deg in yaw, no overshoot, inside 4.5 deg after 1.3 s.
+// With two ticks of measurement delay and 1 cm noise the 1 m step still settles
+// in 2.2 s without overshoot. Faster xy gains (wn 3 rad/s) ring with that
+// delay, and buy nothing on the paper path: PD on the error tracks eq. 9's
+// exponentially moving goal with ~6 % more error integral than the filter's
+// own (controller_test FilteredGoalStepAddsLittleLagToEquationNine), so the
+// re-goal transients are set by eq. 9, not by these gains.
+// Beyond the paper: the horizontal reference speed is capped (max_speed_mps)
+// and the tilt is clamped as a vector (direction kept).
 
 #include <optional>
 #include <string>
@@ -34,7 +42,16 @@ struct ControllerOptions {
   // The integral only accumulates while |e_z| is below this (conditional
   // integration): it exists for slow thrust loss, not to wind up during climbs.
   double z_integral_band_m = 0.15;
-  double max_tilt_rad = 0.35;  // roll and pitch commands clamped (20 deg)
+  // Horizontal speed limit (m/s; 0 disables). PD on x, y reads
+  // kd (v_ref - v) with the reference velocity v_ref = g' + (kp / kd) e (the
+  // goal's rate plus a closing speed) and v the measured velocity; v_ref is
+  // capped at this (as a 2-D vector). Unsaturated it is exactly kp e + kd e';
+  // a large or fast goal jump (a fast eq. 9 filter, the safety filter moving
+  // the goal) is flown at a bounded speed instead of (kp / kd) e = 2.3 m/s for
+  // 2 m, which carried the craft past the area's edge out of the cameras'
+  // view. 1.5 m/s is above the scripted person's walking speed (1 m/s).
+  double max_speed_mps = 1.5;
+  double max_tilt_rad = 0.35;  // |(roll, pitch)| clamped to this (20 deg)
   double max_yaw_rate = 2.0;   // rad/s
   double min_thrust_n = 0.0;
   double max_thrust_n = 0.6;
@@ -65,6 +82,8 @@ class Controller {
   std::optional<double> last_t_;
   Eigen::Vector4d last_signal_ = Eigen::Vector4d::Zero();  // e (or -measurement), yaw
   Eigen::Vector4d derivative_ = Eigen::Vector4d::Zero();   // filtered, world frame
+  Eigen::Vector2d last_xy_ = Eigen::Vector2d::Zero();      // measured position
+  Eigen::Vector2d velocity_xy_ = Eigen::Vector2d::Zero();  // filtered, world frame
   double z_integral_ = 0.0;                                // m s
 };
 

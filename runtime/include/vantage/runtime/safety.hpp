@@ -3,8 +3,9 @@
 // distance"; its conclusion asks for one): between the goal chain and the
 // controller it
 //  - keeps the goal at least `min_person_distance_m` (horizontal) from the
-//    person, and sends the quadrotor away along the person->quadrotor ray when
-//    it is already closer than that;
+//    person, and sends the quadrotor away from the person when it is already
+//    closer than that (along the person->quadrotor ray turned toward the goal
+//    by up to `retreat_turn_rad`);
 //  - clamps the goal into a geofence (convex floor polygon and z range, shrunk
 //    by `geofence_margin_m`), e.g. the bounds of the scene's room;
 //  - when the person is lost for `hover_after_lost_s`, hovers where the
@@ -49,13 +50,19 @@ struct Geofence {
 struct SafetyOptions {
   double min_person_distance_m = 1.0;  // horizontal, head to quadrotor
   double retreat_extra_m = 0.3;        // retreat goal: min distance + this
-  double geofence_margin_m = 0.3;      // Crazyflie span ~0.1 m plus position error
-  double hover_after_lost_s = 0.5;     // person unseen this long: hover
-  double land_after_lost_s = 3.0;      // person unseen this long: land
-  double land_speed_mps = 0.3;         // FollowMe: constant descent velocity
-  double landed_height_m = 0.05;       // below this while landing: motors off
-  double quad_lost_s = 0.3;            // quadrotor unseen this long: blind descent
-  double blind_descent_s = 6.0;        // then motors off
+  // The retreat goal's bearing (from the person) is the quadrotor's, turned
+  // toward the goal's by at most this (rad): the craft backs out *and* works
+  // its way around the person to the goal's side, instead of alternating
+  // between "straight out" and "straight through the person" on a re-goal to
+  // the person's far side. 0 = straight out.
+  double retreat_turn_rad = 0.7854;  // 45 deg
+  double geofence_margin_m = 0.3;    // Crazyflie span ~0.1 m plus position error
+  double hover_after_lost_s = 0.5;   // person unseen this long: hover
+  double land_after_lost_s = 3.0;    // person unseen this long: land
+  double land_speed_mps = 0.3;       // FollowMe: constant descent velocity
+  double landed_height_m = 0.05;     // below this while landing: motors off
+  double quad_lost_s = 0.3;          // quadrotor unseen this long: blind descent
+  double blind_descent_s = 6.0;      // then motors off
   double blind_descent_thrust_fraction = 0.9;  // of hover thrust
   std::string validate() const;
 };

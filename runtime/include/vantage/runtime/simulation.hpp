@@ -68,6 +68,24 @@ struct SimulationOptions {
   double stand_s = 10.0;
   std::optional<PersonScriptSpec> script;  // overrides path_file (tests)
   bool noise = true;  // Kinect depth noise and IMU yaw drift; false: ideal sensors
+  // Extrinsic calibration error. Each camera renders with its layout pose, but
+  // its detectors back-project with a "calibrated" pose off by a seeded, fixed
+  // per-camera error: yaw, pitch and roll offsets uniform in
+  // +-calibration_angle_rad (applied in the camera's body frame) and a position
+  // offset uniform in +-calibration_translation_m per axis. 0 = the detectors
+  // know the true poses (default). Paper 001 re-adjusted each Kinect until its
+  // calibrated pose was within 2 deg and 0.03 m of the plan.
+  double calibration_angle_rad = 0.0;
+  double calibration_translation_m = 0.0;
+  // Camera outages (a dropped link; tests and what-if runs): camera `camera`
+  // (layout order) delivers no frame with from_s <= timestamp < to_s; its
+  // detectors keep their backgrounds. camera must be < the layout's count.
+  struct CameraOutage {
+    int camera = 0;
+    double from_s = 0.0;
+    double to_s = 0.0;
+  };
+  std::vector<CameraOutage> camera_outages;
   double imu_yaw_drift_rate = 5e-4;  // rad/s when noise (gyro bias, paper: visible drift)
   double imu_yaw_random_walk = 2e-3;          // rad/sqrt(s) when noise
   std::optional<Eigen::Vector3d> quad_start;  // default: ROI floor centre at 1.0 m
