@@ -259,11 +259,11 @@ void WriteTrajectoryPlot(const std::string& path, const PlotContext& ctx,
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
     char label[16];
     for (double x = std::ceil(xmin); x <= xmax; x += 1.0) {
-      std::snprintf(label, sizeof label, "%g", x);
+      std::snprintf(label, sizeof label, "%g", x == 0.0 ? 0.0 : x);  // no "-0"
       Text(cr, cv.u(x), cv.v(ymin) + 14, label, 0.5, 10.0);
     }
     for (double y = std::ceil(ymin); y <= ymax; y += 1.0) {
-      std::snprintf(label, sizeof label, "%g", y);
+      std::snprintf(label, sizeof label, "%g", y == 0.0 ? 0.0 : y);
       Text(cr, cv.u(xmin) - 4, cv.v(y) + 4, label, 1.0, 10.0);
     }
     Text(cr, cv.u(xmax), cv.v(ymin) + 28, "x (m)", 1.0, 11.0);
