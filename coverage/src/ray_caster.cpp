@@ -34,6 +34,25 @@ void ThrowOnEmbreeError(RTCDevice device, const char* what) {
                              std::to_string(static_cast<int>(err)) + ")");
 }
 
+// The segment origin -> target as an Embree ray: direction = target - origin,
+// so t runs 0..1 along the segment, trimmed by kSegmentEpsilon at both ends.
+RTCRay SegmentRay(float ox, float oy, float oz, float x, float y, float z, unsigned id) {
+  RTCRay r;
+  r.org_x = ox;
+  r.org_y = oy;
+  r.org_z = oz;
+  r.dir_x = x - ox;
+  r.dir_y = y - oy;
+  r.dir_z = z - oz;
+  r.tnear = kSegmentEpsilon;
+  r.tfar = 1.0f - kSegmentEpsilon;
+  r.time = 0.0f;
+  r.mask = ~0u;
+  r.id = id;
+  r.flags = 0;
+  return r;
+}
+
 }  // namespace
 
 EmbreeRayCaster::EmbreeRayCaster(const geometry::TriangleMesh& mesh,
@@ -126,20 +145,8 @@ void EmbreeRayCaster::Occluded(const Eigen::Vector3f& origin, const float* tx,
       for (size_t base = 0; base < n; base += kChunk) {
         const size_t m = std::min(kChunk, n - base);
         for (size_t l = 0; l < m; ++l) {
-          RTCRay& r = rays[l];
           const size_t i = base + l;
-          r.org_x = ox;
-          r.org_y = oy;
-          r.org_z = oz;
-          r.dir_x = tx[i] - ox;
-          r.dir_y = ty[i] - oy;
-          r.dir_z = tz[i] - oz;
-          r.tnear = kSegmentEpsilon;
-          r.tfar = 1.0f - kSegmentEpsilon;
-          r.time = 0.0f;
-          r.mask = ~0u;
-          r.id = static_cast<unsigned>(l);
-          r.flags = 0;
+          rays[l] = SegmentRay(ox, oy, oz, tx[i], ty[i], tz[i], static_cast<unsigned>(l));
         }
         rtcOccluded1M(impl_->scene, &context, rays, static_cast<unsigned>(m),
                       sizeof(RTCRay));
@@ -148,20 +155,8 @@ void EmbreeRayCaster::Occluded(const Eigen::Vector3f& origin, const float* tx,
       return;
     }
     case EmbreeQuery::kSingle: {
-      RTCRay r;
       for (size_t i = 0; i < n; ++i) {
-        r.org_x = ox;
-        r.org_y = oy;
-        r.org_z = oz;
-        r.dir_x = tx[i] - ox;
-        r.dir_y = ty[i] - oy;
-        r.dir_z = tz[i] - oz;
-        r.tnear = kSegmentEpsilon;
-        r.tfar = 1.0f - kSegmentEpsilon;
-        r.time = 0.0f;
-        r.mask = ~0u;
-        r.id = 0;
-        r.flags = 0;
+        RTCRay r = SegmentRay(ox, oy, oz, tx[i], ty[i], tz[i], 0);
         rtcOccluded1(impl_->scene, &context, &r);
         occluded[i] = r.tfar < 0.0f ? 1 : 0;
       }

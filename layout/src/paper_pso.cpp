@@ -234,6 +234,20 @@ std::string Fixed(double v, int digits) {
 
 namespace detail {
 
+MovableSplit SplitMovable(const RailStateSpace& space, const Layout& layout) {
+  MovableSplit split;
+  for (size_t i = 0; i < layout.cameras.size(); ++i) {
+    const auto& cam = layout.cameras[i];
+    if (cam.rail) {
+      split.movable.push_back(i);
+      split.states.push_back(space.FromRailState({cam.rail->rail_id, cam.rail->state}));
+    } else {
+      split.fixed_poses.push_back(cam.world_T_camera());
+    }
+  }
+  return split;
+}
+
 FinalStepResult RunFinalStep(const RailStateSpace& space,
                              const CoverageObjective& objective,
                              std::vector<CameraState> states,
@@ -526,19 +540,10 @@ PlanSummary PaperFinalStep(const geometry::Scene& scene,
   summary.method = "paper-final";
   summary.layout = layout;
   // Movable: rail cameras; fixed: the rest (their exact sets).
-  std::vector<size_t> movable;
-  std::vector<CameraState> states;
-  std::vector<geometry::Pose> fixed_poses;
-  for (size_t i = 0; i < layout.cameras.size(); ++i) {
-    const auto& cam = layout.cameras[i];
-    if (cam.rail) {
-      movable.push_back(i);
-      states.push_back(space.FromRailState({cam.rail->rail_id, cam.rail->state}));
-    } else {
-      fixed_poses.push_back(cam.world_T_camera());
-    }
-  }
-  const std::vector<Bitset> fixed_sets = engine.VisibleMany(fixed_poses);
+  const detail::MovableSplit split = detail::SplitMovable(space, layout);
+  const std::vector<size_t>& movable = split.movable;
+  const std::vector<CameraState>& states = split.states;
+  const std::vector<Bitset> fixed_sets = engine.VisibleMany(split.fixed_poses);
   const std::vector<Bitset> input_sets = engine.VisibleMany(layout.Poses());
   bool stopped = false;
   if (UncoveredCount(input_sets, objective.points(), objective.k()) == 0) {

@@ -47,6 +47,15 @@ uint64_t CallSeed(uint64_t run_seed, uint64_t index);
 // Monotonic seconds since `start`.
 double SecondsSince(std::chrono::steady_clock::time_point start);
 
+// A layout as the optimisers see it: rail cameras move (their indices in the
+// layout and their states), the others stay where they are (their poses).
+struct MovableSplit {
+  std::vector<size_t> movable;
+  std::vector<CameraState> states;  // of movable[i]
+  std::vector<geometry::Pose> fixed_poses;
+};
+MovableSplit SplitMovable(const RailStateSpace& space, const Layout& layout);
+
 struct FinalStepResult {
   std::vector<CameraState> states;
   uint64_t sum_n = 0;  // of movable and fixed cameras together

@@ -276,18 +276,10 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
   summary.layout = input;
 
   // Movable rail cameras and fixed free-standing ones.
-  std::vector<size_t> movable;
-  std::vector<CameraState> initial;
-  std::vector<geometry::Pose> fixed_poses;
-  for (size_t i = 0; i < input.cameras.size(); ++i) {
-    const auto& cam = input.cameras[i];
-    if (cam.rail) {
-      movable.push_back(i);
-      initial.push_back(space.FromRailState({cam.rail->rail_id, cam.rail->state}));
-    } else {
-      fixed_poses.push_back(cam.world_T_camera());
-    }
-  }
+  const detail::MovableSplit split = detail::SplitMovable(space, input);
+  const std::vector<size_t>& movable = split.movable;
+  const std::vector<CameraState>& initial = split.states;
+  const std::vector<geometry::Pose>& fixed_poses = split.fixed_poses;
   const std::vector<Bitset> fixed_sets = engine.VisibleMany(fixed_poses);
   const std::vector<Bitset> input_sets = engine.VisibleMany(input.Poses());
   const uint64_t input_sum_n = SumN(input_sets);

@@ -6,22 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "../coverage/test_scenes.hpp"
 #include "vantage/geometry/scene.hpp"
 #include "vantage/geometry/units.hpp"
 
 namespace vantage::layout::testing {
 
-// Paper 001 eq. 5.
-inline geometry::FovLimits PaperReducedFov() {
-  geometry::FovLimits f;
-  f.x_min = 0.49;
-  f.x_max = 4.37;
-  f.tan_half_h = std::tan(geometry::DegToRad(25.0));
-  f.tan_half_v = std::tan(geometry::DegToRad(18.0));
-  f.margin_y = 0.03;
-  f.margin_z = 0.03;
-  return f;
-}
+using coverage::testing::PaperReducedFov;  // paper 001 eq. 5
 
 // A 2.4 x 1.0 x 0.4 m ROI on a 0.2 m grid (13 x 6 x 3 = 234 points) in front of
 // one straight rail 1.5 m away at 2.0 m height: one Kinect cannot cover it
