@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "option_errors.hpp"
 #include "vantage/geometry/units.hpp"
 
 namespace vantage::runtime {
@@ -13,41 +14,32 @@ namespace vantage::runtime {
 using geometry::kPi;
 
 std::string CrazyflieOptions::validate() const {
-  std::ostringstream err;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      err << name << " must be > 0 (got " << v << "); ";
-  };
-  auto non_negative = [&](const char* name, double v) {
-    if (!(v >= 0.0) || !std::isfinite(v))
-      err << name << " must be >= 0 (got " << v << "); ";
-  };
-  positive("mass_kg", mass_kg);
-  positive("arm_m", arm_m);
-  for (int i = 0; i < 3; ++i) positive("inertia_kgm2", inertia_kgm2(i));
-  positive("max_motor_thrust_n", max_motor_thrust_n);
-  positive("motor_time_constant_s", motor_time_constant_s);
-  positive("torque_per_thrust_m", torque_per_thrust_m);
-  non_negative("linear_drag_n_per_mps", linear_drag_n_per_mps);
-  non_negative("gravity_mps2", gravity_mps2);
+  detail::OptionErrors errors;
+  std::ostringstream& err = errors.stream();
+  errors.Positive("mass_kg", mass_kg);
+  errors.Positive("arm_m", arm_m);
+  for (int i = 0; i < 3; ++i) errors.Positive("inertia_kgm2", inertia_kgm2(i));
+  errors.Positive("max_motor_thrust_n", max_motor_thrust_n);
+  errors.Positive("motor_time_constant_s", motor_time_constant_s);
+  errors.Positive("torque_per_thrust_m", torque_per_thrust_m);
+  errors.NonNegative("linear_drag_n_per_mps", linear_drag_n_per_mps);
+  errors.NonNegative("gravity_mps2", gravity_mps2);
   if (!(physics_rate_hz >= 500.0))
     err << "physics_rate_hz must be >= 500 (got " << physics_rate_hz << "); ";
-  positive("attitude_kp", attitude_kp);
-  non_negative("attitude_kd", attitude_kd);
-  positive("yaw_rate_kp", yaw_rate_kp);
+  errors.Positive("attitude_kp", attitude_kp);
+  errors.NonNegative("attitude_kd", attitude_kd);
+  errors.Positive("yaw_rate_kp", yaw_rate_kp);
   if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * kPi))
     err << "max_tilt_rad must be in (0, pi/2) (got " << max_tilt_rad << "); ";
-  positive("max_yaw_rate", max_yaw_rate);
-  non_negative("battery_sag_per_s", battery_sag_per_s);
+  errors.Positive("max_yaw_rate", max_yaw_rate);
+  errors.NonNegative("battery_sag_per_s", battery_sag_per_s);
   if (!std::isfinite(imu_yaw_drift_rate))
     err << "imu_yaw_drift_rate must be finite (got " << imu_yaw_drift_rate << "); ";
-  non_negative("imu_yaw_random_walk", imu_yaw_random_walk);
+  errors.NonNegative("imu_yaw_random_walk", imu_yaw_random_walk);
   if (4.0 * max_motor_thrust_n <= HoverThrust())
     err << "max_motor_thrust_n too small to hover (got " << max_motor_thrust_n
         << " N, need > " << HoverThrust() / 4.0 << "); ";
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
+  return errors.str();
 }
 
 CrazyflieModel::CrazyflieModel(const CrazyflieOptions& options,

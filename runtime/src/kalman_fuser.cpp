@@ -6,32 +6,26 @@
 #include <limits>
 #include <sstream>
 
+#include "option_errors.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/runtime/assignment.hpp"
 
 namespace vantage::runtime {
 
 std::string KalmanFuserOptions::validate() const {
-  std::ostringstream err;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      err << name << " must be > 0 (got " << v << "); ";
-  };
-  auto non_negative = [&](const char* name, double v) {
-    if (!(v >= 0.0) || !std::isfinite(v))
-      err << name << " must be >= 0 (got " << v << "); ";
-  };
-  positive("position_sigma_m", position_sigma_m);
-  non_negative("position_sigma_per_m2", position_sigma_per_m2);
-  positive("yaw_sigma_rad", yaw_sigma_rad);
-  positive("person_accel_psd", person_accel_psd);
-  positive("quadrotor_accel_psd", quadrotor_accel_psd);
-  positive("yaw_accel_psd", yaw_accel_psd);
-  positive("initial_velocity_sigma_mps", initial_velocity_sigma_mps);
-  positive("initial_yaw_rate_sigma", initial_yaw_rate_sigma);
-  positive("gate_chi2", gate_chi2);
-  non_negative("gate_min_m", gate_min_m);
-  positive("gate_max_m", gate_max_m);
+  detail::OptionErrors errors;
+  std::ostringstream& err = errors.stream();
+  errors.Positive("position_sigma_m", position_sigma_m);
+  errors.NonNegative("position_sigma_per_m2", position_sigma_per_m2);
+  errors.Positive("yaw_sigma_rad", yaw_sigma_rad);
+  errors.Positive("person_accel_psd", person_accel_psd);
+  errors.Positive("quadrotor_accel_psd", quadrotor_accel_psd);
+  errors.Positive("yaw_accel_psd", yaw_accel_psd);
+  errors.Positive("initial_velocity_sigma_mps", initial_velocity_sigma_mps);
+  errors.Positive("initial_yaw_rate_sigma", initial_yaw_rate_sigma);
+  errors.Positive("gate_chi2", gate_chi2);
+  errors.NonNegative("gate_min_m", gate_min_m);
+  errors.Positive("gate_max_m", gate_max_m);
   if (gate_min_m > gate_max_m)
     err << "gate_min_m must be <= gate_max_m (got " << gate_min_m << " > " << gate_max_m
         << "); ";
@@ -40,14 +34,12 @@ std::string KalmanFuserOptions::validate() const {
     err << "person_min_cameras must be >= 1 (got " << person_min_cameras << "); ";
   if (quadrotor_min_cameras < 1)
     err << "quadrotor_min_cameras must be >= 1 (got " << quadrotor_min_cameras << "); ";
-  positive("camera_window_s", camera_window_s);
+  errors.Positive("camera_window_s", camera_window_s);
   if (num_quadrotors < 0)
     err << "num_quadrotors must be >= 0 (got " << num_quadrotors << "); ";
-  positive("tentative_timeout_s", tentative_timeout_s);
-  positive("confirmed_timeout_s", confirmed_timeout_s);
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
+  errors.Positive("tentative_timeout_s", tentative_timeout_s);
+  errors.Positive("confirmed_timeout_s", confirmed_timeout_s);
+  return errors.str();
 }
 
 KalmanFuser::KalmanFuser(const KalmanFuserOptions& options) : options_(options) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "option_errors.hpp"
 #include "vantage/geometry/error.hpp"
 
 namespace vantage::runtime {
@@ -16,36 +17,25 @@ using geometry::DegToRad;
 using geometry::kPi;
 using geometry::WrapAngle;
 
-namespace {
-std::string Trim(std::ostringstream& err) {
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
-}
-}  // namespace
-
 std::string BodyDimensions::validate() const {
-  std::ostringstream err;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      err << name << " must be > 0 (got " << v << "); ";
-  };
-  positive("height_m", height_m);
-  positive("head_radius_m", head_radius_m);
-  positive("shoulder_height_m", shoulder_height_m);
-  positive("shoulder_width_m", shoulder_width_m);
-  positive("hip_height_m", hip_height_m);
-  positive("hip_width_m", hip_width_m);
-  positive("arm_length_m", arm_length_m);
-  positive("torso_radius_m", torso_radius_m);
-  positive("limb_radius_m", limb_radius_m);
-  positive("step_length_m", step_length_m);
+  detail::OptionErrors errors;
+  std::ostringstream& err = errors.stream();
+  errors.Positive("height_m", height_m);
+  errors.Positive("head_radius_m", head_radius_m);
+  errors.Positive("shoulder_height_m", shoulder_height_m);
+  errors.Positive("shoulder_width_m", shoulder_width_m);
+  errors.Positive("hip_height_m", hip_height_m);
+  errors.Positive("hip_width_m", hip_width_m);
+  errors.Positive("arm_length_m", arm_length_m);
+  errors.Positive("torso_radius_m", torso_radius_m);
+  errors.Positive("limb_radius_m", limb_radius_m);
+  errors.Positive("step_length_m", step_length_m);
   if (!(arm_swing_rad >= 0.0 && arm_swing_rad < 0.5 * kPi))
     err << "arm_swing_rad must be in [0, pi/2) (got " << arm_swing_rad << "); ";
   if (!(hip_height_m < shoulder_height_m &&
         shoulder_height_m < height_m - 2.0 * head_radius_m))
     err << "need hip_height_m < shoulder_height_m < height_m - 2 head_radius_m; ";
-  return Trim(err);
+  return errors.str();
 }
 
 PersonAction PersonAction::WalkTo(const Eigen::Vector2d& xy, double speed_mps) {
@@ -76,7 +66,8 @@ PersonAction PersonAction::RaiseHand(Side side, double hold_s) {
 }
 
 std::string PersonScriptSpec::validate() const {
-  std::ostringstream err;
+  detail::OptionErrors errors;
+  std::ostringstream& err = errors.stream();
   if (!start_xy.allFinite()) err << "start_xy must be finite; ";
   if (!std::isfinite(start_yaw)) err << "start_yaw must be finite; ";
   if (!(walk_speed_mps > 0.0))
@@ -98,7 +89,7 @@ std::string PersonScriptSpec::validate() const {
         !(a.duration_s >= 0.0 && std::isfinite(a.duration_s)))
       err << "actions[" << i << "]: duration must be >= 0 (got " << a.duration_s << "); ";
   }
-  return Trim(err);
+  return errors.str();
 }
 
 PersonScript::PersonScript(const PersonScriptSpec& spec) : spec_(spec) {
