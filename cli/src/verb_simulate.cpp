@@ -32,12 +32,14 @@ struct SimulateArgs {
   std::string fusion = "kalman";
   std::string resolution = "320x240";
   std::string calibration_error;  // "DEG,M"; empty = perfect calibration
-  double duration_s = 0.0;
-  uint64_t seed = 1;
-  double camera_rate_hz = 30.0;
-  double control_rate_hz = 30.0;
-  double stand_s = 10.0;
-  double goal_filter_hz = 30.0;
+  // Defaults are SimulationOptions' own (the help text prints them).
+  double duration_s = runtime::SimulationOptions{}.duration_s;
+  uint64_t seed = runtime::SimulationOptions{}.seed;
+  double camera_rate_hz = runtime::SimulationOptions{}.camera_rate_hz;
+  double control_rate_hz = runtime::SimulationOptions{}.control_rate_hz;
+  double stand_s = runtime::SimulationOptions{}.stand_s;
+  double goal_filter_hz = runtime::SimulationOptions{}.low_pass_reference_hz;
+  double max_speed_mps = runtime::SimulationOptions{}.controller.max_speed_mps;
   bool no_noise = false;
   bool no_plots = false;
   bool json = false;
@@ -85,6 +87,7 @@ int RunSimulate(const SimulateArgs& a) {
   o.control_rate_hz = a.control_rate_hz;
   o.stand_s = a.stand_s;
   o.low_pass_reference_hz = a.goal_filter_hz;
+  o.controller.max_speed_mps = a.max_speed_mps;
   o.path_file = a.path_file;
   o.noise = !a.no_noise;
   o.plots = !a.no_plots;
@@ -162,19 +165,30 @@ Verb AddSimulateVerb(CLI::App& app) {
   cmd->add_option("--duration", a->duration_s,
                   "simulated seconds (default: the path's duration + 2 s)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", a->seed, "seed of camera phases, depth noise, IMU drift (1)");
+  cmd->add_option("--seed", a->seed, "seed of camera phases, depth noise, IMU drift")
+      ->capture_default_str();
   cmd->add_option("--fusion", a->fusion, "paper or kalman (default kalman)");
   cmd->add_option(
       "-o,--output", a->output,
       "output folder for metrics.json, log.csv, plots (default ./simulation)");
   cmd->add_option("--resolution", a->resolution, "rendered depth image size (320x240)");
-  cmd->add_option("--camera-rate", a->camera_rate_hz, "camera frame rate, Hz (30)");
-  cmd->add_option("--control-rate", a->control_rate_hz, "fusion/control rate, Hz (30)");
-  cmd->add_option("--stand", a->stand_s, "stand time of the paper path, s (10)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--camera-rate", a->camera_rate_hz, "camera frame rate, Hz")
+      ->capture_default_str();
+  cmd->add_option("--control-rate", a->control_rate_hz,
+                  "fusion/control rate, Hz (the Crazyflie setpoint rate)")
+      ->capture_default_str();
+  cmd->add_option("--stand", a->stand_s, "stand time of the paper path, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--goal-filter-hz", a->goal_filter_hz,
-                  "rate at which eq. 9's w = 0.98 applies, Hz (30: time constant 1.7 s)")
-      ->check(CLI::PositiveNumber);
+                  "rate at which eq. 9's w = 0.98 applies, Hz (time constant "
+                  "1 / (rate (1 - w)): 0.5 s at 100 Hz, 1.7 s at 30 Hz)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-speed", a->max_speed_mps,
+                  "horizontal speed limit of the controller, m/s (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--calibration-error", a->calibration_error,
                   "extrinsic calibration error per camera, uniform within +-DEG on yaw, "
                   "pitch, roll and +-M per axis (e.g. 2,0.03: the paper's limits; "

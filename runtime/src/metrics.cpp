@@ -121,6 +121,8 @@ ErrorStats ComputeErrorStats(std::span<const double> values) {
 std::string MetricsOptions::validate() const {
   if (!(start_s >= 0.0) || !std::isfinite(start_s))
     return "start_s must be >= 0 (got " + std::to_string(start_s) + ")";
+  if (!(settle_s >= 0.0) || !std::isfinite(settle_s))
+    return "settle_s must be >= 0 (got " + std::to_string(settle_s) + ")";
   return {};
 }
 
@@ -130,10 +132,15 @@ SimulationMetrics ComputeMetrics(std::span<const LogRow> all_rows,
   while (first < all_rows.size() && all_rows[first].time_s < options.start_s) ++first;
   const std::span<const LogRow> rows = all_rows.subspan(first);
   SimulationMetrics m;
+  m.settle_s = options.settle_s;
   m.samples = static_cast<int>(rows.size());
   if (rows.empty()) return m;
 
-  std::vector<double> head_err, head_yaw, quad_err, quad_yaw, goal_err, goal_yaw, cmd_err;
+  std::vector<double> head_err, head_yaw, quad_err, quad_yaw, goal_err, goal_yaw, cmd_err,
+      goal_err_settled;
+  // The thresholded goal is piecewise constant: a change is any difference.
+  std::optional<FlatPose> last_held;
+  double held_since_s = 0.0;
   std::vector<std::vector<double>> head_by_n, quad_by_n;
   CountAccumulator person_fov, person_det, quad_fov, quad_det;
   IdAccumulator person_ids, quad_ids;
@@ -177,7 +184,15 @@ SimulationMetrics ComputeMetrics(std::span<const LogRow> all_rows,
     }
     quad_yaw.push_back(std::abs(WrapAngle(r.quad_imu_yaw - r.quad_yaw_truth)));
     if (r.goal_held) {
-      goal_err.push_back((r.quad_truth - r.goal_held->position_world).norm());
+      if (!last_held || last_held->position_world != r.goal_held->position_world ||
+          last_held->yaw != r.goal_held->yaw) {
+        if (last_held) ++m.goal_changes;
+        last_held = r.goal_held;
+        held_since_s = r.time_s;
+      }
+      const double e = (r.quad_truth - r.goal_held->position_world).norm();
+      goal_err.push_back(e);
+      if (r.time_s - held_since_s >= options.settle_s) goal_err_settled.push_back(e);
       goal_yaw.push_back(std::abs(WrapAngle(r.quad_yaw_truth - r.goal_held->yaw)));
     }
     if (r.goal_command)
@@ -202,6 +217,7 @@ SimulationMetrics ComputeMetrics(std::span<const LogRow> all_rows,
   m.goal_position_error = ComputeErrorStats(goal_err);
   m.goal_yaw_error = ComputeErrorStats(goal_yaw);
   m.command_goal_position_error = ComputeErrorStats(cmd_err);
+  m.goal_position_error_settled = ComputeErrorStats(goal_err_settled);
   const LogRow& last = rows.back();
   if (last.goal_held)
     m.final_goal_distance_m = (last.quad_truth - last.goal_held->position_world).norm();
@@ -218,6 +234,9 @@ std::string MetricsToJson(const SimulationMetrics& m, const std::string& extra) 
       {"position_error_m", StatsJson(m.goal_position_error)},
       {"yaw_error_rad", StatsJson(m.goal_yaw_error)},
       {"command_goal_position_error_m", StatsJson(m.command_goal_position_error)},
+      {"settled_position_error_m", StatsJson(m.goal_position_error_settled)},
+      {"settle_s", m.settle_s},
+      {"goal_changes", m.goal_changes},
       {"final_distance_m", m.final_goal_distance_m}};
   j["time_follow_s"] = m.time_follow_s;
   if (!extra.empty()) {
@@ -247,6 +266,9 @@ std::string FormatMetricsText(const SimulationMetrics& m) {
       "quad position     mean %.3f m  sd %.3f  max %.3f  (n=%d)\n"
       "quad IMU yaw      mean %.3f rad sd %.3f  max %.3f\n"
       "quad vs goal      mean %.3f m  sd %.3f  | yaw mean %.3f rad sd %.3f  (n=%d)\n"
+      "  settled         mean %.3f m  sd %.3f  (n=%d, >= %.0f s after a goal change; "
+      "%d changes)\n"
+      "  vs command      mean %.3f m  sd %.3f  (the eq. 9 / safety output)\n"
       "final goal dist   %.3f m\n"
       "person cameras    fov min %d mean %.2f [%s] | detecting min %d mean %.2f\n"
       "quad cameras      fov min %d mean %.2f [%s] | detecting min %d mean %.2f\n"
@@ -261,7 +283,10 @@ std::string FormatMetricsText(const SimulationMetrics& m) {
       m.quadrotor.position_error.count, m.quadrotor.yaw_error.mean,
       m.quadrotor.yaw_error.sd, m.quadrotor.yaw_error.max, m.goal_position_error.mean,
       m.goal_position_error.sd, m.goal_yaw_error.mean, m.goal_yaw_error.sd,
-      m.goal_position_error.count, m.final_goal_distance_m, m.person.cameras_fov.min,
+      m.goal_position_error.count, m.goal_position_error_settled.mean,
+      m.goal_position_error_settled.sd, m.goal_position_error_settled.count, m.settle_s,
+      m.goal_changes, m.command_goal_position_error.mean,
+      m.command_goal_position_error.sd, m.final_goal_distance_m, m.person.cameras_fov.min,
       m.person.cameras_fov.mean, cams(m.person.cameras_fov).c_str(),
       m.person.cameras_detecting.min, m.person.cameras_detecting.mean,
       m.quadrotor.cameras_fov.min, m.quadrotor.cameras_fov.mean,

@@ -141,6 +141,7 @@ std::string SafetyOptions::validate() const {
     err << "land_speed_mps must be > 0 (got " << land_speed_mps << "); ";
   non_negative("landed_height_m", landed_height_m);
   non_negative("quad_lost_s", quad_lost_s);
+  non_negative("resume_after_blind_s", resume_after_blind_s);
   non_negative("blind_descent_s", blind_descent_s);
   if (!(blind_descent_thrust_fraction >= 0.0 && blind_descent_thrust_fraction < 1.0))
     err << "blind_descent_thrust_fraction must be in [0, 1) (got "
@@ -223,7 +224,16 @@ SafetyOutput Safety::Update(const SafetyInput& in) {
     return out;
   }
   const FlatPose& quad = *in.quadrotor;
-  if (mode_ == FlightMode::kBlindDescent) BeginLanding(quad, t);  // seen again
+  if (mode_ == FlightMode::kBlindDescent) {  // seen again
+    if (t - blind_start_s_ <= options_.resume_after_blind_s) {
+      mode_ = FlightMode::kHover;  // the person checks below may turn it to kFollow
+      hold_ = quad;
+      hold_.position_world =
+          fence_.Clamp(quad.position_world, options_.geofence_margin_m);
+    } else {
+      BeginLanding(quad, t);
+    }
+  }
   if (landing_requested_ && mode_ != FlightMode::kLanding) BeginLanding(quad, t);
 
   // A person never seen counts as lost since the first update.

@@ -572,6 +572,8 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
           << geometry::RadToDeg(options.calibration_angle_rad)
           << ", \"calibration_error_m\": " << options.calibration_translation_m
           << ", \"goal_filter_hz\": " << options.low_pass_reference_hz
+          << ", \"max_speed_mps\": " << options.controller.max_speed_mps
+          << ", \"stand_s\": " << options.stand_s
           << ", \"stopped\": " << (summary.stopped ? "true" : "false")
           << ", \"simulated_s\": " << summary.simulated_s << "}}";
     const std::string metrics_path = JoinPath(options.output_dir, "metrics.json");

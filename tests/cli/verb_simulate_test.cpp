@@ -63,8 +63,9 @@ TEST_F(Simulate, WritesMetricsLogAndPlots) {
   const std::string json = ReadFile(std::filesystem::path(out) / "metrics.json");
   ASSERT_TRUE(nlohmann::json::accept(json)) << json;
   const auto doc = nlohmann::json::parse(json);
-  // 2 s at 30 Hz control: ticks at 0, 1/30, ..., 2.
-  EXPECT_EQ(doc["samples"], 61);
+  // 2 s at the default 100 Hz control: ticks at 0, 0.01, ..., 2.
+  EXPECT_EQ(doc["samples"], 201);
+  EXPECT_EQ(doc["run"]["control_rate_hz"], 100.0);
   EXPECT_EQ(doc["run"]["seed"], 3);
   EXPECT_EQ(doc["run"]["fusion"], "kalman");
   EXPECT_EQ(doc["run"]["cameras"], 4);
@@ -72,7 +73,7 @@ TEST_F(Simulate, WritesMetricsLogAndPlots) {
   std::string line;
   int lines = 0;
   while (std::getline(csv, line)) ++lines;
-  EXPECT_EQ(lines, 1 + 61);
+  EXPECT_EQ(lines, 1 + 201);
   // The person stands at (1.0, 1.75): its fused head is found.
   EXPECT_GT(doc["person"]["head_position_error_m"]["count"], 30);
   EXPECT_LT(doc["person"]["head_position_error_m"]["mean"], 0.15);

@@ -126,6 +126,23 @@ TEST(ComputeMetricsTest, QuadrotorAgainstTheThresholdedGoal) {
   EXPECT_NEAR(m.time_follow_s, 0.8, 1e-12);
 }
 
+TEST(ComputeMetricsTest, SettledErrorSkipsRowsRightAfterAGoalChange) {
+  MetricsOptions o;
+  o.settle_s = 0.25;
+  const SimulationMetrics m = ComputeMetrics(SyntheticLog(), o);
+  // Goal set at t = 0.2 (0.3 m off) and changed at t = 0.6 (0.1 m off): rows at
+  // least 0.25 s after are t = 0.5 and t = 0.9 only.
+  EXPECT_EQ(m.goal_changes, 1);
+  EXPECT_EQ(m.goal_position_error_settled.count, 2);
+  EXPECT_NEAR(m.goal_position_error_settled.mean, 0.2, 1e-12);
+  EXPECT_NEAR(m.goal_position_error_settled.max, 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(m.settle_s, 0.25);
+  // settle_s = 0: every row with a goal.
+  o.settle_s = 0.0;
+  EXPECT_EQ(ComputeMetrics(SyntheticLog(), o).goal_position_error_settled.count, 8);
+  EXPECT_FALSE(MetricsOptions{.settle_s = -1.0}.validate().empty());
+}
+
 TEST(ComputeMetricsTest, StartTimeDropsEarlyRows) {
   MetricsOptions o;
   o.start_s = 0.45;  // rows 5..9

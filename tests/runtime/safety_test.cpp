@@ -189,8 +189,33 @@ TEST(Safety, LandRequestAndBlindDescent) {
   EXPECT_DOUBLE_EQ(c.roll, 0.0);
   EXPECT_DOUBLE_EQ(c.pitch, 0.0);
   EXPECT_NEAR(c.thrust_n, 0.9 * 0.3, 1e-12);
-  // Seen again: controlled landing from there.
-  EXPECT_EQ(s.Update(Seen(1.0, person, quad, goal)).mode, FlightMode::kLanding);
+  // Seen again after 0.5 s blind (<= resume_after_blind_s = 1 s): back to
+  // following, the goal filtered as usual.
+  const SafetyOutput back = s.Update(Seen(1.0, person, quad, goal));
+  EXPECT_EQ(back.mode, FlightMode::kFollow);
+  EXPECT_TRUE(back.has_goal);
+  EXPECT_NEAR((back.goal.position_world - goal.position_world).norm(), 0.0, 1e-12);
+
+  // Seen again after 1.2 s blind: too low and fast to carry on, land from there.
+  Safety late(o, Room());
+  late.Update(Seen(0.0, person, quad, goal));
+  in.time_s = 0.5;
+  EXPECT_EQ(late.Update(in).mode, FlightMode::kBlindDescent);
+  in.time_s = 1.7;
+  EXPECT_EQ(late.Update(in).mode, FlightMode::kBlindDescent);
+  const FlatPose low{{2.0, 3.5, 1.2}, 0.0};
+  const SafetyOutput landing = late.Update(Seen(1.71, person, low, goal));
+  EXPECT_EQ(landing.mode, FlightMode::kLanding);
+  EXPECT_NEAR(landing.goal.position_world.z(), 1.2, 1e-9);
+
+  // resume_after_blind_s = 0: any blind spell ends in a landing.
+  SafetyOptions always_land = o;
+  always_land.resume_after_blind_s = 0.0;
+  Safety strict(always_land, Room());
+  strict.Update(Seen(0.0, person, quad, goal));
+  in.time_s = 0.5;
+  strict.Update(in);
+  EXPECT_EQ(strict.Update(Seen(0.6, person, quad, goal)).mode, FlightMode::kLanding);
 
   Safety s2(o, Room());
   s2.Update(Seen(0.0, person, quad, goal));

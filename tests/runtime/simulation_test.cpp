@@ -164,6 +164,33 @@ TEST(RunSimulationTest, CameraDropoutMidRunKeepsTracking) {
   EXPECT_NE(bad.validate().find("camera_outages"), std::string::npos);
 }
 
+// Every camera blanked: the quadrotor is unseen, so the safety filter drops it
+// into the blind descent. A 0.6 s outage (within resume_after_blind_s) ends in
+// following again, back at the goal; a 2 s one in a landing.
+TEST(RunSimulationTest, ShortBlindSpellResumesLongOneLands) {
+  auto run = [](double outage_s) {
+    SimulationOptions o = ShortRun(12.0);
+    o.plots = false;
+    for (int c = 0; c < 5; ++c) o.camera_outages.push_back({c, 6.0, 6.0 + outage_s});
+    return RunSimulation(SeedLab(), SeedLabLayout(), o);
+  };
+  auto saw = [](const SimulationSummary& s, FlightMode mode) {
+    return std::any_of(s.log.begin(), s.log.end(),
+                       [&](const LogRow& r) { return r.mode == mode; });
+  };
+  const SimulationSummary brief = run(0.6);
+  EXPECT_TRUE(saw(brief, FlightMode::kBlindDescent));
+  EXPECT_FALSE(saw(brief, FlightMode::kLanding));
+  EXPECT_EQ(brief.log.back().mode, FlightMode::kFollow);
+  EXPECT_LT(brief.metrics.final_goal_distance_m, 0.3);
+
+  const SimulationSummary long_outage = run(2.0);
+  EXPECT_TRUE(saw(long_outage, FlightMode::kBlindDescent));
+  EXPECT_TRUE(saw(long_outage, FlightMode::kLanding));
+  EXPECT_NE(long_outage.log.back().mode, FlightMode::kFollow);
+  EXPECT_LT(long_outage.log.back().quad_truth.z(), 1.0);  // came down
+}
+
 // Extrinsic calibration error: the detectors back-project with poses off by
 // up to 2 deg and 3 cm (the paper's acceptance limits), so the fused head moves
 // off the truth by centimetres (2 deg at 3 m is 10 cm for one camera; the

@@ -69,6 +69,10 @@ struct LogRow {
 struct MetricsOptions {
   // Rows before this time (s) are ignored (e.g. take-off); 0 = all.
   double start_s = 0.0;
+  // goal_position_error_settled counts rows whose thresholded goal has not
+  // changed for at least this long (s): the hover accuracy without the re-goal
+  // transients, which eq. 9's low-pass alone makes last ~3 time constants.
+  double settle_s = 3.0;
   std::string validate() const;
 };
 
@@ -104,6 +108,11 @@ struct SimulationMetrics {
   ErrorStats goal_yaw_error;
   // The same against the goal the controller was given (after eq. 9 and safety).
   ErrorStats command_goal_position_error;
+  // goal_position_error over rows at least MetricsOptions::settle_s after the
+  // last change of the thresholded goal.
+  ErrorStats goal_position_error_settled;
+  double settle_s = 0.0;  // the MetricsOptions::settle_s used
+  int goal_changes = 0;   // changes of the thresholded goal (first set excluded)
   // Distance to the thresholded goal at the last row (m; -1 when none).
   double final_goal_distance_m = -1.0;
   double time_follow_s = 0.0;  // time in FlightMode::kFollow

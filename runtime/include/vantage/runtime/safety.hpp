@@ -14,7 +14,9 @@
 //    gesture requests the same);
 //  - when the quadrotor itself is lost for `quad_lost_s`, levels and descends
 //    open loop (BlindDescentCommand) until it is seen again or
-//    `blind_descent_s` has passed, then stops the motors. Before the first fix
+//    `blind_descent_s` has passed, then stops the motors. Seen again within
+//    `resume_after_blind_s` it resumes (hover, then follow); seen again later it
+//    lands where it is. Before the first fix
 //    the quadrotor (and the person) count as lost since the first Update().
 // The geofence wins over the person distance when they conflict (walls are
 // hard); `conflict` reports it.
@@ -63,6 +65,13 @@ struct SafetyOptions {
   double landed_height_m = 0.05;     // below this while landing: motors off
   double quad_lost_s = 0.3;          // quadrotor unseen this long: blind descent
   double blind_descent_s = 6.0;      // then motors off
+  // A blind spell at most this long ends in hover/follow when the quadrotor is
+  // seen again; a longer one in a controlled landing. A goal at the area's edge
+  // is seen by one camera whose image border clips the blob now and then: gaps
+  // of 0.3-0.6 s, after which landing ended the whole run. The descent loses
+  // ~0.5 m in the first second (0.9 of hover thrust), so beyond 1 s the craft is
+  // too low and too fast to carry on. 0 = always land.
+  double resume_after_blind_s = 1.0;
   double blind_descent_thrust_fraction = 0.9;  // of hover thrust
   std::string validate() const;
 };

@@ -58,7 +58,11 @@ struct SimulationOptions {
   double camera_rate_hz = 30.0;  // Kinect v1: 30 Hz; (0, 30]
   int image_width = 320;         // rendered resolution (Kinect: 640 x 480)
   int image_height = 240;
-  double control_rate_hz = 30.0;    // fusion + goal + control ticks
+  // Fusion + goal + control ticks. 100 Hz: the paper's code base (Dunkley's
+  // crazyflieROS, which the paper says it extended) runs its PID in the
+  // joystick callback at 100 Hz, and the Crazyflie link streams setpoints at
+  // that rate; fused positions still arrive per Kinect frame (30 Hz).
+  double control_rate_hz = 100.0;
   double physics_rate_hz = 1000.0;  // >= 500 (CrazyflieModel)
   int warmup_frames = 30;           // background frames per camera (1 s at 30 Hz)
   // Person: a YAML script (person_script.hpp), or, when empty, the paper's
@@ -107,11 +111,12 @@ struct SimulationOptions {
   GoalPlannerOptions goal;
   GoalThresholdOptions threshold;
   // Eq. 9's weight w (paper: 0.98) applies per step at `low_pass_reference_hz`;
-  // it is converted to control_rate_hz (same time constant). The paper does not
-  // give its loop rate: 30 Hz (one step per Kinect frame) gives a time constant
-  // of 1 / (30 (1 - w)) = 1.7 s, 100 Hz 0.5 s.
+  // it is converted to control_rate_hz (same time constant). The paper's "time
+  // step i" is its control step; it does not state the rate. 100 Hz (the
+  // default control rate above) gives a time constant of 1 / (100 (1 - w)) =
+  // 0.5 s; 30 Hz (one step per Kinect frame) 1.7 s.
   GoalLowPassOptions low_pass;
-  double low_pass_reference_hz = 30.0;
+  double low_pass_reference_hz = 100.0;
   ControllerOptions controller;
   SafetyOptions safety;
   CrazyflieOptions quadrotor;  // physics_rate_hz, seed and IMU drift set from above
