@@ -9,8 +9,11 @@ vantage_module(geometry SOURCES
   src/scene.cpp
   src/scene_io.cpp
   src/units.cpp
+  src/yaml_reader.cpp
 )
-target_link_libraries(vantage_geometry PUBLIC Eigen3::Eigen)
-# CGAL (mesh I/O, polygon checks; only src/mesh_io.cpp includes it) and yaml-cpp
-# (scene files) are implementation details.
-target_link_libraries(vantage_geometry PRIVATE CGAL::CGAL yaml-cpp)
+# yaml-cpp is public: the detail header vantage/geometry/detail/yaml_reader.hpp
+# (the YAML reader shared with layout's as-built files) exposes YAML::Node.
+target_link_libraries(vantage_geometry PUBLIC Eigen3::Eigen yaml-cpp)
+# CGAL (mesh I/O, polygon checks; only src/mesh_io.cpp includes it) is an
+# implementation detail.
+target_link_libraries(vantage_geometry PRIVATE CGAL::CGAL)

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <initializer_list>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -20,6 +19,7 @@
 #include <vector>
 
 #include "mesh_io_detail.hpp"
+#include "vantage/geometry/detail/yaml_reader.hpp"
 #include "vantage/geometry/error.hpp"
 #include "vantage/geometry/units.hpp"
 
@@ -30,252 +30,15 @@ namespace fs = std::filesystem;
 
 constexpr int kFormatVersion = 1;
 
-struct Context {
-  std::string file;      // for messages
-  std::string base_dir;  // relative paths in the file are resolved here
-};
+using detail::Map;
+using detail::Num;
+using detail::Quoted;
+using detail::Source;
+using detail::Value;
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
-std::string Quoted(const std::string& s) {
-  constexpr size_t kMax = 40;
-  return "\"" + (s.size() > kMax ? s.substr(0, kMax) + "..." : s) + "\"";
-}
-
-bool IsQuoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
-
-// How a node looks, for "(got X)".
-std::string Describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Scalar:
-      if (IsQuoted(n)) return Quoted(n.Scalar());
-      return n.Scalar().size() > 40 ? n.Scalar().substr(0, 40) + "..." : n.Scalar();
-    case YAML::NodeType::Sequence:
-      return "a list of " + std::to_string(n.size()) +
-             (n.size() == 1 ? " item" : " items");
-    case YAML::NodeType::Map:
-      return "a map";
-    default:
-      return "nothing";
-  }
-}
-
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// A node with its field path and the line to report (1-based).
-class Value {
- public:
-  // `line` is used when the node has no position of its own (null values are
-  // marked on the next token's line) or when `prefer_line`: a map's values are
-  // reported on their key's line, so `camera:` rather than its first entry.
-  Value(const Context* ctx, YAML::Node node, std::string path, int line,
-        bool prefer_line = false)
-      : ctx_(ctx), node_(std::move(node)), path_(std::move(path)) {
-    const YAML::Mark mark = node_.Mark();
-    const bool own = !prefer_line && !node_.IsNull() && mark.line >= 0;
-    line_ = own ? mark.line + 1 : line;
-  }
-
-  const std::string& path() const { return path_; }
-  int line() const { return line_; }
-  const YAML::Node& node() const { return node_; }
-  const Context* ctx() const { return ctx_; }
-
-  [[noreturn]] void Fail(const std::string& problem) const {
-    throw InputError(ctx_->file, line_, path_, problem);
-  }
-  // Appends "(got <this value>)".
-  [[noreturn]] void FailGot(const std::string& problem) const {
-    Fail(problem + " (got " + Describe(node_) + ")");
-  }
-
-  double Number() const {
-    if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected a number");
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(node_, v)) FailGot("expected a number");
-    if (!std::isfinite(v)) FailGot("must be a finite number");
-    return v;
-  }
-  double NumberAtLeast(double lo) const {
-    const double v = Number();
-    if (v < lo) FailGot("must be >= " + Num(lo));
-    return v;
-  }
-  double Positive() const {
-    const double v = Number();
-    if (!(v > 0.0)) FailGot("must be > 0");
-    return v;
-  }
-  // lo < v < hi (open interval) or lo < v <= hi.
-  double NumberIn(double lo, double hi, bool hi_inclusive, const char* unit) const {
-    const double v = Number();
-    if (!(v > lo && (hi_inclusive ? v <= hi : v < hi)))
-      FailGot("must be in (" + Num(lo) + ", " + Num(hi) + (hi_inclusive ? "]" : ")") +
-              unit);
-    return v;
-  }
-  long long Integer() const {
-    if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected an integer");
-    long long v = 0;
-    if (!YAML::convert<long long>::decode(node_, v)) FailGot("expected an integer");
-    return v;
-  }
-  bool Bool() const {
-    if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected true or false");
-    bool v = false;
-    if (!YAML::convert<bool>::decode(node_, v)) FailGot("expected true or false");
-    return v;
-  }
-  std::string String() const {
-    if (!node_.IsScalar()) FailGot("expected a text value");
-    if (node_.Scalar().empty()) FailGot("must not be empty");
-    return node_.Scalar();
-  }
-  std::string OneOf(std::initializer_list<const char*> choices) const {
-    const std::string s = String();
-    std::string list;
-    for (const char* c : choices) {
-      if (s == c) return s;
-      list += (list.empty() ? "" : ", ") + std::string(c);
-    }
-    FailGot("expected one of: " + list);
-  }
-
-  // A list; its items carry paths `path[i]`.
-  std::vector<Value> List(size_t min_items = 0) const {
-    if (!node_.IsSequence()) FailGot("expected a list");
-    if (node_.size() < min_items)
-      FailGot("expected at least " + std::to_string(min_items) +
-              (min_items == 1 ? " item" : " items"));
-    std::vector<Value> items;
-    const YAML::Node& seq = node_;  // const: operator[] must not insert
-    for (size_t i = 0; i < seq.size(); ++i)
-      items.emplace_back(ctx_, seq[i], path_ + "[" + std::to_string(i) + "]", line_);
-    return items;
-  }
-  // A list of exactly n numbers.
-  std::vector<double> Numbers(size_t n) const {
-    if (!node_.IsSequence() || node_.size() != n)
-      FailGot("expected a list of " + std::to_string(n) + " numbers");
-    std::vector<double> out;
-    for (const Value& item : List()) out.push_back(item.Number());
-    return out;
-  }
-  Eigen::Vector3d Vec3() const {
-    const auto v = Numbers(3);
-    return {v[0], v[1], v[2]};
-  }
-  Eigen::Vector2d Vec2() const {
-    const auto v = Numbers(2);
-    return {v[0], v[1]};
-  }
-  // [lo, hi] with lo <= hi (or lo < hi when `strict`).
-  std::pair<double, double> Range(bool strict) const {
-    const auto v = Numbers(2);
-    if (strict ? !(v[0] < v[1]) : !(v[0] <= v[1]))
-      Fail(std::string("the range is empty: the first value must be ") +
-           (strict ? "<" : "<=") + " the second (got [" + Num(v[0]) + ", " + Num(v[1]) +
-           "])");
-    return {v[0], v[1]};
-  }
-
- private:
-  const Context* ctx_;
-  YAML::Node node_;
-  std::string path_;
-  int line_ = 0;
-};
-
-// A map whose keys are checked against the allowed set on construction
-// (unknown and duplicate keys are errors).
-class Map {
- public:
-  Map(const Value& self, std::initializer_list<const char*> allowed) : self_(self) {
-    if (!self.node().IsMap()) self.FailGot("expected a map of keys");
-    for (auto it = self.node().begin(); it != self.node().end(); ++it) {
-      // Copies: `it->first` lives in a temporary proxy.
-      const YAML::Node key = it->first;
-      const YAML::Node value = it->second;
-      const int key_line = key.Mark().line >= 0 ? key.Mark().line + 1 : self.line();
-      if (!key.IsScalar())
-        throw InputError(self.ctx()->file, key_line, self.path(),
-                         "keys must be plain names (got " + Describe(key) + ")");
-      const std::string name = key.Scalar();
-      const std::string path = Join(name);
-      if (std::find_if(allowed.begin(), allowed.end(),
-                       [&](const char* a) { return name == a; }) == allowed.end())
-        throw InputError(
-            self.ctx()->file, key_line, path,
-            "unknown key (got " + Quoted(name) + Suggest(name, allowed) + ")");
-      for (const auto& e : entries_)
-        if (e.first == name)
-          throw InputError(self.ctx()->file, key_line, path,
-                           "duplicate key (first given on line " +
-                               std::to_string(e.second.line()) + ")");
-      entries_.emplace_back(name, Value(self.ctx(), value, path, key_line,
-                                        /*prefer_line=*/true));
-    }
-  }
-
-  const Value& self() const { return self_; }
-  bool Has(const char* key) const { return Find(key) != nullptr; }
-  std::optional<Value> Get(const char* key) const {
-    const Value* v = Find(key);
-    return v ? std::optional<Value>(*v) : std::nullopt;
-  }
-  Value Need(const char* key) const {
-    if (const Value* v = Find(key)) return *v;
-    throw InputError(self_.ctx()->file, self_.line(), Join(key),
-                     "required key is missing");
-  }
-
- private:
-  std::string Join(const std::string& key) const {
-    return self_.path().empty() ? key : self_.path() + "." + key;
-  }
-  const Value* Find(const char* key) const {
-    for (const auto& e : entries_)
-      if (e.first == key) return &e.second;
-    return nullptr;
-  }
-  static std::string Suggest(const std::string& name,
-                             std::initializer_list<const char*> allowed) {
-    const char* best = nullptr;
-    size_t best_d = 3;  // suggest only close matches
-    for (const char* a : allowed) {
-      const size_t d = EditDistance(name, a);
-      if (d < best_d) best_d = d, best = a;
-    }
-    if (best) return std::string(", did you mean ") + Quoted(best) + "?";
-    std::string list;
-    for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-    return ", expected one of: " + list;
-  }
-
-  Value self_;
-  std::vector<std::pair<std::string, Value>> entries_;
-};
-
-std::string Resolve(const Context& ctx, const std::string& file) {
+std::string Resolve(const Source& source, const std::string& file) {
   fs::path p(file);
-  if (p.is_relative()) p = fs::path(ctx.base_dir) / p;
+  if (p.is_relative()) p = fs::path(source.base_dir) / p;
   std::error_code ec;
   const fs::path abs = fs::absolute(p, ec);
   return (ec ? p : abs).lexically_normal().string();
@@ -284,7 +47,7 @@ std::string Resolve(const Context& ctx, const std::string& file) {
 // A file named by `v` that must exist; returns its resolved path.
 std::string ExistingFile(const Value& v) {
   const std::string given = v.String();
-  const std::string path = Resolve(*v.ctx(), given);
+  const std::string path = Resolve(*v.source(), given);
   std::error_code ec;
   if (!fs::exists(path, ec)) v.Fail("file not found (got " + Quoted(given) + ")");
   if (!fs::is_regular_file(path, ec))
@@ -683,9 +446,9 @@ void ParseUnits(const Value& v) {
   if (auto a = m.Get("angle")) a->OneOf({"deg"});
 }
 
-Scene ParseRoot(const Context& ctx, const YAML::Node& root) {
-  if (root.IsNull()) throw InputError(ctx.file, 1, "", "the scene file is empty");
-  const Value top(&ctx, root, "", 1);
+Scene ParseRoot(const Source& source, const YAML::Node& root) {
+  if (root.IsNull()) throw InputError(source.file, 1, "", "the scene file is empty");
+  const Value top(&source, root, "", 1);
   const Map m(top, {"version", "name", "units", "room", "rails", "camera", "bounds",
                     "roi", "requirements"});
   const Value version = m.Need("version");
@@ -693,9 +456,9 @@ Scene ParseRoot(const Context& ctx, const YAML::Node& root) {
     version.FailGot("unsupported scene format version, expected " +
                     std::to_string(kFormatVersion));
   Scene scene;
-  scene.source_path = ctx.file;
+  scene.source_path = source.file;
   scene.name =
-      m.Has("name") ? m.Need("name").String() : fs::path(ctx.file).stem().string();
+      m.Has("name") ? m.Need("name").String() : fs::path(source.file).stem().string();
   if (auto u = m.Get("units")) ParseUnits(*u);
   if (auto room = m.Get("room")) scene.room = ParseRoom(*room);
   scene.rails = ParseRails(m.Need("rails"));
@@ -710,18 +473,10 @@ Scene ParseRoot(const Context& ctx, const YAML::Node& root) {
 
 Scene ParseScene(const std::string& yaml_text, const std::string& name_for_messages,
                  const std::string& base_dir) {
-  const Context ctx{name_for_messages, base_dir.empty() ? "." : base_dir};
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(ctx.file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                     "YAML syntax error: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw InputError(ctx.file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                     "cannot read YAML: " + e.msg);
-  }
-  return ParseRoot(ctx, root);
+  const Source source{name_for_messages, base_dir.empty() ? "." : base_dir};
+  const YAML::Node root = detail::LoadYaml(yaml_text, source.file,
+                                           "YAML syntax error: ", "cannot read YAML: ");
+  return ParseRoot(source, root);
 }
 
 Scene LoadScene(const std::string& path) {

@@ -7,7 +7,6 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <optional>
@@ -17,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/geometry/detail/yaml_reader.hpp"
 #include "vantage/geometry/error.hpp"
 #include "vantage/geometry/pinhole.hpp"
 #include "vantage/geometry/units.hpp"
@@ -29,124 +29,25 @@ constexpr int kFormatVersion = 1;
 constexpr double kUnitTolerance = 1e-3;        // quaternion norm, matrix orthonormality
 constexpr double kPositionAgreement_m = 1e-3;  // `position` vs the matrix translation
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(10) << v;
-  return os.str();
-}
+using geometry::detail::Map;
+using geometry::detail::MapStyle;
+using geometry::detail::Value;
 
-std::string Describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Scalar: {
-      const std::string& s = n.Scalar();
-      const std::string shown = s.size() > 40 ? s.substr(0, 40) + "..." : s;
-      return n.Tag() == "!" ? "\"" + shown + "\"" : shown;
-    }
-    case YAML::NodeType::Sequence:
-      return "a list of " + std::to_string(n.size()) +
-             (n.size() == 1 ? " item" : " items");
-    case YAML::NodeType::Map:
-      return "a map";
-    default:
-      return "nothing";
-  }
-}
+// As-built messages list the allowed keys (docs/asbuilt-format.md) and report a
+// map's value on its own line.
+constexpr MapStyle kStyle{.suggest_key = false, .value_on_key_line = false};
 
-// A node with its field path and the line to report.
-class Field {
- public:
-  Field(const std::string* file, YAML::Node node, std::string path, int fallback_line)
-      : file_(file), node_(std::move(node)), path_(std::move(path)) {
-    const YAML::Mark mark = node_.Mark();
-    line_ = (!node_.IsNull() && mark.line >= 0) ? mark.line + 1 : fallback_line;
-  }
-
-  const std::string& path() const { return path_; }
-  int line() const { return line_; }
-  const YAML::Node& node() const { return node_; }
-
-  [[noreturn]] void Fail(const std::string& problem) const {
-    throw geometry::InputError(*file_, line_, path_, problem);
-  }
-  [[noreturn]] void FailGot(const std::string& problem) const {
-    Fail(problem + " (got " + Describe(node_) + ")");
-  }
-
-  double Number() const {
-    if (!node_.IsScalar() || node_.Tag() == "!") FailGot("expected a number");
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(node_, v)) FailGot("expected a number");
-    if (!std::isfinite(v)) FailGot("must be a finite number");
-    return v;
-  }
-  std::string String() const {
-    if (!node_.IsScalar()) FailGot("expected a text value");
-    if (node_.Scalar().empty()) FailGot("must not be empty");
-    return node_.Scalar();
-  }
-  std::vector<Field> List() const {
-    if (!node_.IsSequence()) FailGot("expected a list");
-    std::vector<Field> items;
-    const YAML::Node& seq = node_;
-    for (size_t i = 0; i < seq.size(); ++i)
-      items.emplace_back(file_, seq[i], path_ + "[" + std::to_string(i) + "]", line_);
-    return items;
-  }
-  std::vector<double> Numbers(size_t n) const {
-    if (!node_.IsSequence() || node_.size() != n)
-      FailGot("expected a list of " + std::to_string(n) + " numbers");
-    std::vector<double> out;
-    for (const Field& item : List()) out.push_back(item.Number());
-    return out;
-  }
-
-  // Map members, checked against `allowed` (unknown and duplicate keys fail).
-  std::vector<std::pair<std::string, Field>> Members(
-      const std::vector<std::string>& allowed) const {
-    if (!node_.IsMap()) FailGot("expected a map");
-    std::vector<std::pair<std::string, Field>> out;
-    std::set<std::string> seen;
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-      const YAML::Node key_node = it->first;
-      const int key_line = key_node.Mark().line >= 0 ? key_node.Mark().line + 1 : line_;
-      if (!key_node.IsScalar())
-        throw geometry::InputError(*file_, key_line, path_, "keys must be text");
-      const std::string key = key_node.Scalar();
-      const std::string child_path = path_.empty() ? key : path_ + "." + key;
-      bool known = false;
-      for (const std::string& a : allowed) known = known || a == key;
-      if (!known) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        throw geometry::InputError(*file_, key_line, child_path,
-                                   "unknown key (expected one of: " + list + ")");
-      }
-      if (!seen.insert(key).second)
-        throw geometry::InputError(*file_, key_line, child_path, "duplicate key");
-      out.emplace_back(key, Field(file_, it->second, child_path, key_line));
-    }
-    return out;
-  }
-
- private:
-  const std::string* file_;
-  YAML::Node node_;
-  std::string path_;
-  int line_ = 0;
-};
+std::string Num(double v) { return geometry::detail::Num(v, 10); }
 
 enum class Frame { kBody, kOptical };
 
-Frame ParseFrame(const Field& f) {
-  const std::string s = f.String();
-  if (s == "body") return Frame::kBody;
-  if (s == "optical") return Frame::kOptical;
-  f.FailGot("expected one of: body, optical");
+Frame ParseFrame(const Value& f) {
+  return f.OneOf({"body", "optical"}) == "body" ? Frame::kBody : Frame::kOptical;
 }
 
 // Nearest rotation to m (SVD); fails when m is not orthonormal within tolerance
 // or is a reflection.
-Eigen::Matrix3d CheckedRotation(const Eigen::Matrix3d& m, const Field& f) {
+Eigen::Matrix3d CheckedRotation(const Eigen::Matrix3d& m, const Value& f) {
   const double off =
       (m.transpose() * m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (off > kUnitTolerance)
@@ -161,12 +62,13 @@ Eigen::Matrix3d CheckedRotation(const Eigen::Matrix3d& m, const Field& f) {
 
 // A 4x4 matrix as nested lists (4 rows of 4), 16 numbers row-major, or an
 // OpenCV-style map {rows: 4, cols: 4, data: [16 numbers], dt: ...}.
-Eigen::Matrix4d ParseMatrix4(const Field& f) {
+Eigen::Matrix4d ParseMatrix4(const Value& f) {
   Eigen::Matrix4d m;
   if (f.node().IsMap()) {
-    std::optional<Field> data;
+    std::optional<Value> data;
     double rows = 4, cols = 4;
-    for (const auto& [key, value] : f.Members({"rows", "cols", "dt", "data"})) {
+    const Map members(f, {"rows", "cols", "dt", "data"}, kStyle);
+    for (const auto& [key, value] : members.entries()) {
       if (key == "rows") rows = value.Number();
       if (key == "cols") cols = value.Number();
       if (key == "data") data = value;
@@ -189,7 +91,7 @@ Eigen::Matrix4d ParseMatrix4(const Field& f) {
   }
   if (f.node().size() != 4)
     f.FailGot("expected a 4 x 4 matrix: 4 lists of 4 numbers or 16 numbers");
-  const std::vector<Field> rows = f.List();
+  const std::vector<Value> rows = f.List();
   for (int r = 0; r < 4; ++r) {
     const std::vector<double> v = rows[r].Numbers(4);
     for (int c = 0; c < 4; ++c) m(r, c) = v[c];
@@ -204,13 +106,15 @@ Eigen::Matrix3d ToBody(const Eigen::Matrix3d& world_R_given, Frame frame) {
   return world_R_given * geometry::CameraRotationFromOptical().transpose();
 }
 
-AsBuiltCamera ParseCamera(const Field& f, Frame file_frame) {
+AsBuiltCamera ParseCamera(const Value& f, Frame file_frame) {
   AsBuiltCamera cam;
   cam.line = f.line();
-  std::optional<Field> id, position, ypr, quat_list, quat_map, w_T_c, c_T_w, frame_field;
-  for (const auto& [key, value] :
-       f.Members({"id", "position", "yaw_pitch_roll_deg", "quaternion_wxyz", "quaternion",
-                  "world_T_camera", "camera_T_world", "frame", "notes"})) {
+  std::optional<Value> id, position, ypr, quat_list, quat_map, w_T_c, c_T_w, frame_field;
+  const Map members(f,
+                    {"id", "position", "yaw_pitch_roll_deg", "quaternion_wxyz",
+                     "quaternion", "world_T_camera", "camera_T_world", "frame", "notes"},
+                    kStyle);
+  for (const auto& [key, value] : members.entries()) {
     if (key == "id") id = value;
     if (key == "position") position = value;
     if (key == "yaw_pitch_roll_deg") ypr = value;
@@ -241,7 +145,7 @@ AsBuiltCamera ParseCamera(const Field& f, Frame file_frame) {
         "frame: optical applies to quaternions and matrices only");
 
   std::optional<Eigen::Vector3d> matrix_position;
-  const Field* matrix_field = nullptr;
+  const Value* matrix_field = nullptr;
   if (ypr) {
     const std::vector<double> v = ypr->Numbers(3);
     if (std::abs(v[1]) > 90.0)
@@ -250,13 +154,14 @@ AsBuiltCamera ParseCamera(const Field& f, Frame file_frame) {
         {geometry::DegToRad(v[0]), geometry::DegToRad(v[1]), geometry::DegToRad(v[2])});
   } else if (quat_list || quat_map) {
     double w = 0, x = 0, y = 0, z = 0;
-    const Field& q = quat_list ? *quat_list : *quat_map;
+    const Value& q = quat_list ? *quat_list : *quat_map;
     if (quat_list) {
       const std::vector<double> v = quat_list->Numbers(4);
       w = v[0], x = v[1], y = v[2], z = v[3];
     } else {
       int given = 0;
-      for (const auto& [key, value] : quat_map->Members({"w", "x", "y", "z"})) {
+      const Map members(*quat_map, {"w", "x", "y", "z"}, kStyle);
+      for (const auto& [key, value] : members.entries()) {
         ++given;
         const double n = value.Number();
         if (key == "w") w = n;
@@ -325,24 +230,20 @@ const AsBuiltCamera* AsBuilt::Find(const std::string& id) const {
 }
 
 AsBuilt ParseAsBuilt(const std::string& text, const std::string& name_for_messages) {
-  const std::string file = name_for_messages;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw geometry::InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                               "not valid YAML/JSON: " + e.msg);
-  }
+  const geometry::detail::Source source{name_for_messages, ""};
+  const std::string& file = source.file;
+  const YAML::Node root = geometry::detail::LoadYaml(
+      text, file, "not valid YAML/JSON: ", "not valid YAML/JSON: ");
   if (!root.IsDefined() || root.IsNull())
     throw geometry::InputError(file, 0, "",
                                "the file is empty (expected a map with cameras)");
-  const Field top(&file, root, "", 1);
+  const Value top(&source, root, "", 1);
   AsBuilt out;
   out.source = name_for_messages;
   Frame frame = Frame::kBody;
-  std::optional<Field> cameras;
-  for (const auto& [key, value] :
-       top.Members({"version", "frame", "cameras", "metadata"})) {
+  std::optional<Value> cameras;
+  const Map members(top, {"version", "frame", "cameras", "metadata"}, kStyle);
+  for (const auto& [key, value] : members.entries()) {
     if (key == "version") {
       const double v = value.Number();
       if (v != kFormatVersion)
@@ -354,10 +255,10 @@ AsBuilt ParseAsBuilt(const std::string& text, const std::string& name_for_messag
     // metadata: free-form (tool, date, operator...), kept out of the poses.
   }
   if (!cameras) top.Fail("missing key: cameras");
-  const std::vector<Field> items = cameras->List();
+  const std::vector<Value> items = cameras->List();
   if (items.empty()) cameras->Fail("expected at least one camera (got an empty list)");
   std::set<std::string> ids;
-  for (const Field& item : items) {
+  for (const Value& item : items) {
     AsBuiltCamera cam = ParseCamera(item, frame);
     if (!ids.insert(cam.id).second)
       throw geometry::InputError(file, cam.line, item.path() + ".id",

@@ -16,6 +16,7 @@
 
 #include "atomic_file.hpp"
 #include "json_lines.hpp"
+#include "vantage/geometry/detail/yaml_reader.hpp"
 #include "vantage/geometry/error.hpp"
 #include "vantage/geometry/units.hpp"
 
@@ -50,21 +51,6 @@ std::string FormatVector(const Eigen::Vector3d& v) {
   return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]";
 }
 
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // Reads typed values out of a parsed document, throwing InputError with the
 // value's JSON path and line.
 class Reader {
@@ -88,7 +74,7 @@ class Reader {
       size_t best = 3;  // suggest only near misses (<= 2 edits)
       for (const char* a : allowed) {
         list += (list.empty() ? "" : ", ") + std::string(a);
-        if (const size_t d = EditDistance(key, a); d < best) best = d, closest = a;
+        if (const size_t d = geometry::detail::EditDistance(key, a); d < best) best = d, closest = a;
       }
       Fail(detail::Member(path, key),
            "unknown key (" + (closest.empty() ? "" : "did you mean " + closest + "? ") +

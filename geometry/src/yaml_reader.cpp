@@ -1,0 +1,257 @@
+#include "vantage/geometry/detail/yaml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "vantage/geometry/error.hpp"
+
+namespace vantage::geometry::detail {
+namespace {
+
+// 1-based line of `mark`, or `fallback` when it has none.
+int LineOf(const YAML::Mark& mark, int fallback) {
+  return mark.line >= 0 ? mark.line + 1 : fallback;
+}
+
+std::string JoinNames(std::initializer_list<const char*> names) {
+  std::string list;
+  for (const char* n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+  return list;
+}
+
+std::string UnknownKey(const std::string& name,
+                       std::initializer_list<const char*> allowed, bool suggest) {
+  if (!suggest) return "unknown key (expected one of: " + JoinNames(allowed) + ")";
+  const char* best = nullptr;
+  size_t best_d = 3;  // suggest only close matches
+  for (const char* a : allowed) {
+    const size_t d = EditDistance(name, a);
+    if (d < best_d) best_d = d, best = a;
+  }
+  const std::string hint = best ? "did you mean " + Quoted(best) + "?"
+                                : "expected one of: " + JoinNames(allowed);
+  return "unknown key (got " + Quoted(name) + ", " + hint + ")";
+}
+
+}  // namespace
+
+std::string Num(double v, int precision) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << v;
+  return os.str();
+}
+
+std::string Quoted(const std::string& s) {
+  constexpr size_t kMax = 40;
+  return "\"" + (s.size() > kMax ? s.substr(0, kMax) + "..." : s) + "\"";
+}
+
+bool IsQuoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
+
+std::string Describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      if (IsQuoted(n)) return Quoted(n.Scalar());
+      return n.Scalar().size() > 40 ? n.Scalar().substr(0, 40) + "..." : n.Scalar();
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(n.size()) +
+             (n.size() == 1 ? " item" : " items");
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "nothing";
+  }
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+YAML::Node LoadYaml(const std::string& text, const std::string& file,
+                    const std::string& syntax_prefix, const std::string& other_prefix) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(file, LineOf(e.mark, 0), "", syntax_prefix + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file, LineOf(e.mark, 0), "", other_prefix + e.msg);
+  }
+}
+
+// --- Value -------------------------------------------------------------------
+
+Value::Value(const Source* source, YAML::Node node, std::string path, int line,
+             bool prefer_line)
+    : source_(source), node_(std::move(node)), path_(std::move(path)) {
+  line_ = prefer_line || node_.IsNull() ? line : LineOf(node_.Mark(), line);
+}
+
+void Value::Fail(const std::string& problem) const {
+  throw InputError(source_->file, line_, path_, problem);
+}
+
+void Value::FailGot(const std::string& problem) const {
+  Fail(problem + " (got " + Describe(node_) + ")");
+}
+
+double Value::Number() const {
+  if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected a number");
+  double v = 0.0;
+  if (!YAML::convert<double>::decode(node_, v)) FailGot("expected a number");
+  if (!std::isfinite(v)) FailGot("must be a finite number");
+  return v;
+}
+
+double Value::NumberAtLeast(double lo) const {
+  const double v = Number();
+  if (v < lo) FailGot("must be >= " + Num(lo));
+  return v;
+}
+
+double Value::Positive() const {
+  const double v = Number();
+  if (!(v > 0.0)) FailGot("must be > 0");
+  return v;
+}
+
+double Value::NumberIn(double lo, double hi, bool hi_inclusive, const char* unit) const {
+  const double v = Number();
+  if (!(v > lo && (hi_inclusive ? v <= hi : v < hi)))
+    FailGot("must be in (" + Num(lo) + ", " + Num(hi) + (hi_inclusive ? "]" : ")") +
+            unit);
+  return v;
+}
+
+long long Value::Integer() const {
+  if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected an integer");
+  long long v = 0;
+  if (!YAML::convert<long long>::decode(node_, v)) FailGot("expected an integer");
+  return v;
+}
+
+bool Value::Bool() const {
+  if (!node_.IsScalar() || IsQuoted(node_)) FailGot("expected true or false");
+  bool v = false;
+  if (!YAML::convert<bool>::decode(node_, v)) FailGot("expected true or false");
+  return v;
+}
+
+std::string Value::String() const {
+  if (!node_.IsScalar()) FailGot("expected a text value");
+  if (node_.Scalar().empty()) FailGot("must not be empty");
+  return node_.Scalar();
+}
+
+std::string Value::OneOf(std::initializer_list<const char*> choices) const {
+  const std::string s = String();
+  for (const char* c : choices)
+    if (s == c) return s;
+  FailGot("expected one of: " + JoinNames(choices));
+}
+
+std::vector<Value> Value::List(size_t min_items) const {
+  if (!node_.IsSequence()) FailGot("expected a list");
+  if (node_.size() < min_items)
+    FailGot("expected at least " + std::to_string(min_items) +
+            (min_items == 1 ? " item" : " items"));
+  std::vector<Value> items;
+  const YAML::Node& seq = node_;  // const: operator[] must not insert
+  for (size_t i = 0; i < seq.size(); ++i)
+    items.emplace_back(source_, seq[i], path_ + "[" + std::to_string(i) + "]", line_);
+  return items;
+}
+
+std::vector<double> Value::Numbers(size_t n) const {
+  if (!node_.IsSequence() || node_.size() != n)
+    FailGot("expected a list of " + std::to_string(n) + " numbers");
+  std::vector<double> out;
+  for (const Value& item : List()) out.push_back(item.Number());
+  return out;
+}
+
+Eigen::Vector3d Value::Vec3() const {
+  const auto v = Numbers(3);
+  return {v[0], v[1], v[2]};
+}
+
+Eigen::Vector2d Value::Vec2() const {
+  const auto v = Numbers(2);
+  return {v[0], v[1]};
+}
+
+std::pair<double, double> Value::Range(bool strict) const {
+  const auto v = Numbers(2);
+  if (strict ? !(v[0] < v[1]) : !(v[0] <= v[1]))
+    Fail(std::string("the range is empty: the first value must be ") +
+         (strict ? "<" : "<=") + " the second (got [" + Num(v[0]) + ", " + Num(v[1]) +
+         "])");
+  return {v[0], v[1]};
+}
+
+// --- Map ---------------------------------------------------------------------
+
+Map::Map(const Value& self, std::initializer_list<const char*> allowed, MapStyle style)
+    : self_(self) {
+  if (!self.node().IsMap()) self.FailGot("expected a map of keys");
+  const std::string& file = self.source()->file;
+  std::vector<int> key_lines;  // of entries_, for duplicates
+  for (auto it = self.node().begin(); it != self.node().end(); ++it) {
+    // Copies: `it->first` lives in a temporary proxy.
+    const YAML::Node key = it->first;
+    const YAML::Node value = it->second;
+    const int key_line = LineOf(key.Mark(), self.line());
+    if (!key.IsScalar())
+      throw InputError(file, key_line, self.path(),
+                       "keys must be plain names (got " + Describe(key) + ")");
+    const std::string name = key.Scalar();
+    const std::string path = Join(name);
+    if (std::find_if(allowed.begin(), allowed.end(),
+                     [&](const char* a) { return name == a; }) == allowed.end())
+      throw InputError(file, key_line, path,
+                       UnknownKey(name, allowed, style.suggest_key));
+    for (size_t i = 0; i < entries_.size(); ++i)
+      if (entries_[i].first == name)
+        throw InputError(
+            file, key_line, path,
+            "duplicate key (first given on line " + std::to_string(key_lines[i]) + ")");
+    key_lines.push_back(key_line);
+    entries_.emplace_back(
+        name, Value(self.source(), value, path, key_line, style.value_on_key_line));
+  }
+}
+
+std::optional<Value> Map::Get(const char* key) const {
+  const Value* v = Find(key);
+  return v ? std::optional<Value>(*v) : std::nullopt;
+}
+
+Value Map::Need(const char* key) const {
+  if (const Value* v = Find(key)) return *v;
+  throw InputError(self_.source()->file, self_.line(), Join(key),
+                   "required key is missing");
+}
+
+std::string Map::Join(const std::string& key) const {
+  return self_.path().empty() ? key : self_.path() + "." + key;
+}
+
+const Value* Map::Find(const char* key) const {
+  for (const auto& e : entries_)
+    if (e.first == key) return &e.second;
+  return nullptr;
+}
+
+}  // namespace vantage::geometry::detail
