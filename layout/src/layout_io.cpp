@@ -74,7 +74,8 @@ class Reader {
       size_t best = 3;  // suggest only near misses (<= 2 edits)
       for (const char* a : allowed) {
         list += (list.empty() ? "" : ", ") + std::string(a);
-        if (const size_t d = geometry::detail::EditDistance(key, a); d < best) best = d, closest = a;
+        if (const size_t d = geometry::detail::EditDistance(key, a); d < best)
+          best = d, closest = a;
       }
       Fail(detail::Member(path, key),
            "unknown key (" + (closest.empty() ? "" : "did you mean " + closest + "? ") +
