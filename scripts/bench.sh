@@ -155,9 +155,11 @@ PY
 #      fusion modes as two parallel processes (default: one run at a time, so
 #      that the speed columns are those of an unshared run).
 # Columns: quad-vs-goal is the paper's metric (true quadrotor vs the thresholded
-# goal x_d,f, every tick with a goal). Two extra columns, from log.csv, are
-# diagnostics and not the paper's metric: "vs x_d,q" against the eq. 9 filtered
-# goal, and "settled" against x_d,f on ticks whose held goal is >= 5 s old.
+# goal x_d,f, every tick with a goal). Two extra columns are diagnostics and not
+# the paper's metric: "vs x_d,q" (from log.csv) against the eq. 9 filtered goal,
+# and "settled" (metrics.json) against x_d,f on ticks whose held goal is >= 3 s
+# old. The paper path's stand time is `vantage simulate`'s default (20 s);
+# SIM_ARGS="--stand 10" gives the shorter path.
 SECTIONS+=(simulate)
 section_simulate() {
   ensure_built vantage
@@ -192,26 +194,17 @@ section_simulate() {
 import csv, json, math, pathlib, sys
 out = pathlib.Path(sys.argv[1])
 
-def log_diagnostics(path):
-    """Mean |quad - x_d,q| and mean |quad - x_d,f| once x_d,f is >= 5 s old."""
-    filt, settled, since, prev = [], [], 0.0, None
+def mean_vs_filtered_goal(path):
+    """Mean |quad - x_d,q| (the eq. 9 output) over ticks with a goal."""
+    filt = []
     with open(path) as f:
         for r in csv.DictReader(f):
-            if r["goal_held_x"] == "":
+            if r["goal_held_x"] == "" or r["goal_filtered_x"] == "":
                 continue
-            t = float(r["t"])
             q = [float(r["quad_" + a]) for a in "xyz"]
-            h = [float(r["goal_held_" + a]) for a in "xyz"]
-            if prev is None or h != prev[1]:
-                since = t
-            prev = (t, h)
-            if r["goal_filtered_x"] != "":
-                g = [float(r["goal_filtered_" + a]) for a in "xyz"]
-                filt.append(math.dist(q, g))
-            if t - since >= 5.0:
-                settled.append(math.dist(q, h))
-    mean = lambda v: sum(v) / len(v) if v else float("nan")
-    return mean(filt), mean(settled), len(settled)
+            g = [float(r["goal_filtered_" + a]) for a in "xyz"]
+            filt.append(math.dist(q, g))
+    return sum(filt) / len(filt) if filt else float("nan")
 
 print(f"{'run':<10} {'head m':>7} {'yaw rad':>7} {'quad m':>7} {'goal m (sd)':>13} "
       f"{'goal rad (sd)':>14} {'vs x_d,q':>8} {'settled':>7} {'min cams p/q':>12} "
@@ -220,7 +213,8 @@ for d in sorted(p for p in out.iterdir() if (p / "metrics.json").exists()):
     m = json.loads((d / "metrics.json").read_text())
     t = json.loads((d / "timing.json").read_text())
     p, q, g = m["person"], m["quadrotor"], m["quadrotor_vs_goal"]
-    vs_q, settled, _ = log_diagnostics(d / "log.csv")
+    vs_q = mean_vs_filtered_goal(d / "log.csv")
+    settled = g["settled_position_error_m"]["mean"]
     print(f"{d.name:<10} {p['head_position_error_m']['mean']:7.3f} "
           f"{p['yaw_error_rad']['mean']:7.3f} {q['position_error_m']['mean']:7.3f} "
           f"{g['position_error_m']['mean']:6.3f} ({g['position_error_m']['sd']:.3f}) "

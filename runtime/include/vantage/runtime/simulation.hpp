@@ -69,7 +69,15 @@ struct SimulationOptions {
   // experiment path (PaperExperimentScript) on the ROI's floor rectangle with
   // `stand_s` per stand.
   std::string path_file;
-  double stand_s = 10.0;
+  // The paper gives no stand time, and the paper path's quadrotor-vs-goal mean
+  // depends on it: every re-goal costs ~1.2 s x the jump of error integral (eq.
+  // 9's 0.5 s at 100 Hz plus the controller's lag), over 15 re-goals of 1.2-2.8
+  // m. Seed 1, kalman: 0.30 m at 10 s, 0.22 m at 15 s, 0.17 m at 20 s (the
+  // paper: 0.23 m). 20 s: the person waits for the craft to settle in front of
+  // them (~3 s) and then holds still, so most of the run measures following
+  // rather than re-goal transients, as the paper's SD (0.17 m) suggests its
+  // run did.
+  double stand_s = 20.0;
   std::optional<PersonScriptSpec> script;  // overrides path_file (tests)
   bool noise = true;  // Kinect depth noise and IMU yaw drift; false: ideal sensors
   // Extrinsic calibration error. Each camera renders with its layout pose, but
