@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <sstream>
 
+#include "option_errors.hpp"
 #include "vantage/geometry/units.hpp"
 
 namespace vantage::runtime {
@@ -12,33 +12,26 @@ namespace vantage::runtime {
 using geometry::WrapAngle;
 
 std::string ControllerOptions::validate() const {
-  std::ostringstream err;
-  auto non_negative = [&](const char* name, double v) {
-    if (!(v >= 0.0) || !std::isfinite(v))
-      err << name << " must be >= 0 (got " << v << "); ";
-  };
-  non_negative("xy_kp", xy_kp);
-  non_negative("xy_kd", xy_kd);
-  non_negative("z_kp", z_kp);
-  non_negative("z_ki", z_ki);
-  non_negative("z_kd", z_kd);
-  non_negative("yaw_kp", yaw_kp);
-  non_negative("yaw_kd", yaw_kd);
-  non_negative("base_thrust_n", base_thrust_n);
-  non_negative("z_integral_limit_n", z_integral_limit_n);
-  non_negative("z_integral_band_m", z_integral_band_m);
-  non_negative("max_speed_mps", max_speed_mps);
-  if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * geometry::kPi))
-    err << "max_tilt_rad must be in (0, pi/2) (got " << max_tilt_rad << "); ";
-  if (!(max_yaw_rate > 0.0))
-    err << "max_yaw_rate must be > 0 (got " << max_yaw_rate << "); ";
-  non_negative("min_thrust_n", min_thrust_n);
+  detail::OptionErrors errors;
+  errors.NonNegative("xy_kp", xy_kp);
+  errors.NonNegative("xy_kd", xy_kd);
+  errors.NonNegative("z_kp", z_kp);
+  errors.NonNegative("z_ki", z_ki);
+  errors.NonNegative("z_kd", z_kd);
+  errors.NonNegative("yaw_kp", yaw_kp);
+  errors.NonNegative("yaw_kd", yaw_kd);
+  errors.NonNegative("base_thrust_n", base_thrust_n);
+  errors.NonNegative("z_integral_limit_n", z_integral_limit_n);
+  errors.NonNegative("z_integral_band_m", z_integral_band_m);
+  errors.NonNegative("max_speed_mps", max_speed_mps);
+  errors.InRange("max_tilt_rad", max_tilt_rad, 0.0, 0.5 * geometry::kPi, "(0, pi/2)");
+  errors.Above("max_yaw_rate", max_yaw_rate, 0.0);
+  errors.NonNegative("min_thrust_n", min_thrust_n);
   if (!(max_thrust_n > min_thrust_n))
-    err << "max_thrust_n must be > min_thrust_n (got " << max_thrust_n << "); ";
-  non_negative("derivative_time_constant_s", derivative_time_constant_s);
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
+    errors.stream() << "max_thrust_n must be > min_thrust_n (got " << max_thrust_n
+                    << "); ";
+  errors.NonNegative("derivative_time_constant_s", derivative_time_constant_s);
+  return errors.str();
 }
 
 Controller::Controller(const ControllerOptions& options) : options_(options) {

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <sstream>
 
 #include "option_errors.hpp"
 #include "vantage/geometry/units.hpp"
@@ -15,7 +14,6 @@ using geometry::kPi;
 
 std::string CrazyflieOptions::validate() const {
   detail::OptionErrors errors;
-  std::ostringstream& err = errors.stream();
   errors.Positive("mass_kg", mass_kg);
   errors.Positive("arm_m", arm_m);
   for (int i = 0; i < 3; ++i) errors.Positive("inertia_kgm2", inertia_kgm2(i));
@@ -24,21 +22,18 @@ std::string CrazyflieOptions::validate() const {
   errors.Positive("torque_per_thrust_m", torque_per_thrust_m);
   errors.NonNegative("linear_drag_n_per_mps", linear_drag_n_per_mps);
   errors.NonNegative("gravity_mps2", gravity_mps2);
-  if (!(physics_rate_hz >= 500.0))
-    err << "physics_rate_hz must be >= 500 (got " << physics_rate_hz << "); ";
+  errors.AtLeast("physics_rate_hz", physics_rate_hz, 500.0);
   errors.Positive("attitude_kp", attitude_kp);
   errors.NonNegative("attitude_kd", attitude_kd);
   errors.Positive("yaw_rate_kp", yaw_rate_kp);
-  if (!(max_tilt_rad > 0.0 && max_tilt_rad < 0.5 * kPi))
-    err << "max_tilt_rad must be in (0, pi/2) (got " << max_tilt_rad << "); ";
+  errors.InRange("max_tilt_rad", max_tilt_rad, 0.0, 0.5 * kPi, "(0, pi/2)");
   errors.Positive("max_yaw_rate", max_yaw_rate);
   errors.NonNegative("battery_sag_per_s", battery_sag_per_s);
-  if (!std::isfinite(imu_yaw_drift_rate))
-    err << "imu_yaw_drift_rate must be finite (got " << imu_yaw_drift_rate << "); ";
+  errors.Finite("imu_yaw_drift_rate", imu_yaw_drift_rate);
   errors.NonNegative("imu_yaw_random_walk", imu_yaw_random_walk);
   if (4.0 * max_motor_thrust_n <= HoverThrust())
-    err << "max_motor_thrust_n too small to hover (got " << max_motor_thrust_n
-        << " N, need > " << HoverThrust() / 4.0 << "); ";
+    errors.stream() << "max_motor_thrust_n too small to hover (got " << max_motor_thrust_n
+                    << " N, need > " << HoverThrust() / 4.0 << "); ";
   return errors.str();
 }
 

@@ -2,7 +2,8 @@
 
 #include <cassert>
 #include <cmath>
-#include <sstream>
+
+#include "option_errors.hpp"
 
 namespace vantage::runtime {
 
@@ -19,13 +20,10 @@ std::string_view ToString(Gesture gesture) {
 }
 
 std::string GestureOptions::validate() const {
-  std::ostringstream err;
-  if (!std::isfinite(hand_above_hip_m))
-    err << "hand_above_hip_m must be finite (got " << hand_above_hip_m << "); ";
-  if (hold_frames < 1) err << "hold_frames must be >= 1 (got " << hold_frames << "); ";
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
+  detail::OptionErrors errors;
+  errors.Finite("hand_above_hip_m", hand_above_hip_m);
+  errors.AtLeast("hold_frames", hold_frames, 1);
+  return errors.str();
 }
 
 GestureRecogniser::GestureRecogniser(const GestureOptions& options) : options_(options) {

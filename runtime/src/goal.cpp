@@ -2,7 +2,8 @@
 
 #include <cassert>
 #include <cmath>
-#include <sstream>
+
+#include "option_errors.hpp"
 
 namespace vantage::runtime {
 
@@ -12,21 +13,13 @@ using geometry::WrapAngle;
 namespace {
 // Times are sums of frame periods; absorb rounding when comparing durations.
 constexpr double kTimeEps = 1e-9;
-
-std::string Trim(std::ostringstream& err) {
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
-}
 }  // namespace
 
 std::string GoalPlannerOptions::validate() const {
-  std::ostringstream err;
-  if (!(distance_m >= 0.0) || !std::isfinite(distance_m))
-    err << "distance_m must be >= 0 (got " << distance_m << "); ";
-  if (!std::isfinite(height_m))
-    err << "height_m must be finite (got " << height_m << "); ";
-  return Trim(err);
+  detail::OptionErrors errors;
+  errors.NonNegative("distance_m", distance_m);
+  errors.Finite("height_m", height_m);
+  return errors.str();
 }
 
 FlatPose GoalPlanner::Goal(const Eigen::Vector3d& head_world, double facing_yaw) const {
@@ -40,16 +33,12 @@ FlatPose GoalPlanner::Goal(const Eigen::Vector3d& head_world, double facing_yaw)
 }
 
 std::string GoalThresholdOptions::validate() const {
-  std::ostringstream err;
-  if (!(averaging_s > 0.0))
-    err << "averaging_s must be > 0 (got " << averaging_s << "); ";
-  if (!(position_threshold_m >= 0.0))
-    err << "position_threshold_m must be >= 0 (got " << position_threshold_m << "); ";
-  if (!(yaw_threshold_rad >= 0.0 && yaw_threshold_rad <= kPi))
-    err << "yaw_threshold_rad must be in [0, pi] (got " << yaw_threshold_rad << "); ";
-  if (!(break_duration_s >= 0.0))
-    err << "break_duration_s must be >= 0 (got " << break_duration_s << "); ";
-  return Trim(err);
+  detail::OptionErrors errors;
+  errors.Above("averaging_s", averaging_s, 0.0);
+  errors.AtLeast("position_threshold_m", position_threshold_m, 0.0);
+  errors.InRange("yaw_threshold_rad", yaw_threshold_rad, 0.0, kPi, "[0, pi]");
+  errors.AtLeast("break_duration_s", break_duration_s, 0.0);
+  return errors.str();
 }
 
 GoalThreshold::GoalThreshold(const GoalThresholdOptions& options) : options_(options) {
@@ -111,10 +100,9 @@ std::optional<FlatPose> GoalThreshold::Update(const FlatPose& raw, double t) {
 }
 
 std::string GoalLowPassOptions::validate() const {
-  std::ostringstream err;
-  if (!(weight >= 0.0 && weight <= 1.0))
-    err << "weight must be in [0, 1] (got " << weight << "); ";
-  return Trim(err);
+  detail::OptionErrors errors;
+  errors.InRange("weight", weight, 0.0, 1.0, "[0, 1]");
+  return errors.str();
 }
 
 FlatPose GoalLowPass::Update(const FlatPose& f) {

@@ -4,7 +4,6 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "option_errors.hpp"
 #include "vantage/geometry/units.hpp"
@@ -14,7 +13,6 @@ namespace vantage::runtime {
 
 std::string KalmanFuserOptions::validate() const {
   detail::OptionErrors errors;
-  std::ostringstream& err = errors.stream();
   errors.Positive("position_sigma_m", position_sigma_m);
   errors.NonNegative("position_sigma_per_m2", position_sigma_per_m2);
   errors.Positive("yaw_sigma_rad", yaw_sigma_rad);
@@ -27,16 +25,13 @@ std::string KalmanFuserOptions::validate() const {
   errors.NonNegative("gate_min_m", gate_min_m);
   errors.Positive("gate_max_m", gate_max_m);
   if (gate_min_m > gate_max_m)
-    err << "gate_min_m must be <= gate_max_m (got " << gate_min_m << " > " << gate_max_m
-        << "); ";
-  if (confirm_hits < 1) err << "confirm_hits must be >= 1 (got " << confirm_hits << "); ";
-  if (person_min_cameras < 1)
-    err << "person_min_cameras must be >= 1 (got " << person_min_cameras << "); ";
-  if (quadrotor_min_cameras < 1)
-    err << "quadrotor_min_cameras must be >= 1 (got " << quadrotor_min_cameras << "); ";
+    errors.stream() << "gate_min_m must be <= gate_max_m (got " << gate_min_m << " > "
+                    << gate_max_m << "); ";
+  errors.AtLeast("confirm_hits", confirm_hits, 1);
+  errors.AtLeast("person_min_cameras", person_min_cameras, 1);
+  errors.AtLeast("quadrotor_min_cameras", quadrotor_min_cameras, 1);
   errors.Positive("camera_window_s", camera_window_s);
-  if (num_quadrotors < 0)
-    err << "num_quadrotors must be >= 0 (got " << num_quadrotors << "); ";
+  errors.AtLeast("num_quadrotors", num_quadrotors, 0);
   errors.Positive("tentative_timeout_s", tentative_timeout_s);
   errors.Positive("confirmed_timeout_s", confirmed_timeout_s);
   return errors.str();

@@ -4,8 +4,8 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
+#include "option_errors.hpp"
 #include "vantage/geometry/units.hpp"
 
 namespace vantage::runtime {
@@ -13,25 +13,15 @@ namespace vantage::runtime {
 using geometry::WrapAngle;
 
 std::string PaperFuserOptions::validate() const {
-  std::ostringstream err;
-  if (!(group_distance_m > 0.0))
-    err << "group_distance_m must be > 0 (got " << group_distance_m << "); ";
-  if (!(person_old_weight >= 0.0 && person_old_weight <= 1.0))
-    err << "person_old_weight must be in [0, 1] (got " << person_old_weight << "); ";
-  if (!(quadrotor_old_weight >= 0.0 && quadrotor_old_weight <= 1.0))
-    err << "quadrotor_old_weight must be in [0, 1] (got " << quadrotor_old_weight
-        << "); ";
-  if (num_quadrotors < 0)
-    err << "num_quadrotors must be >= 0 (got " << num_quadrotors << "); ";
-  if (min_cameras_to_confirm < 1)
-    err << "min_cameras_to_confirm must be >= 1 (got " << min_cameras_to_confirm << "); ";
-  if (!(person_timeout_s > 0.0))
-    err << "person_timeout_s must be > 0 (got " << person_timeout_s << "); ";
-  if (!(quadrotor_timeout_s > 0.0))
-    err << "quadrotor_timeout_s must be > 0 (got " << quadrotor_timeout_s << "); ";
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
+  detail::OptionErrors errors;
+  errors.Above("group_distance_m", group_distance_m, 0.0);
+  errors.InRange("person_old_weight", person_old_weight, 0.0, 1.0, "[0, 1]");
+  errors.InRange("quadrotor_old_weight", quadrotor_old_weight, 0.0, 1.0, "[0, 1]");
+  errors.AtLeast("num_quadrotors", num_quadrotors, 0);
+  errors.AtLeast("min_cameras_to_confirm", min_cameras_to_confirm, 1);
+  errors.Above("person_timeout_s", person_timeout_s, 0.0);
+  errors.Above("quadrotor_timeout_s", quadrotor_timeout_s, 0.0);
+  return errors.str();
 }
 
 PaperFuser::PaperFuser(const PaperFuserOptions& options) : options_(options) {

@@ -6,9 +6,11 @@
 #include <cassert>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "option_errors.hpp"
+#include "vantage/geometry/detail/yaml_reader.hpp"
 #include "vantage/geometry/error.hpp"
 
 namespace vantage::runtime {
@@ -19,7 +21,6 @@ using geometry::WrapAngle;
 
 std::string BodyDimensions::validate() const {
   detail::OptionErrors errors;
-  std::ostringstream& err = errors.stream();
   errors.Positive("height_m", height_m);
   errors.Positive("head_radius_m", head_radius_m);
   errors.Positive("shoulder_height_m", shoulder_height_m);
@@ -30,11 +31,11 @@ std::string BodyDimensions::validate() const {
   errors.Positive("torso_radius_m", torso_radius_m);
   errors.Positive("limb_radius_m", limb_radius_m);
   errors.Positive("step_length_m", step_length_m);
-  if (!(arm_swing_rad >= 0.0 && arm_swing_rad < 0.5 * kPi))
-    err << "arm_swing_rad must be in [0, pi/2) (got " << arm_swing_rad << "); ";
+  errors.InRange("arm_swing_rad", arm_swing_rad, 0.0, 0.5 * kPi, "[0, pi/2)");
   if (!(hip_height_m < shoulder_height_m &&
         shoulder_height_m < height_m - 2.0 * head_radius_m))
-    err << "need hip_height_m < shoulder_height_m < height_m - 2 head_radius_m; ";
+    errors.stream()
+        << "need hip_height_m < shoulder_height_m < height_m - 2 head_radius_m; ";
   return errors.str();
 }
 
@@ -70,13 +71,10 @@ std::string PersonScriptSpec::validate() const {
   std::ostringstream& err = errors.stream();
   if (!start_xy.allFinite()) err << "start_xy must be finite; ";
   if (!std::isfinite(start_yaw)) err << "start_yaw must be finite; ";
-  if (!(walk_speed_mps > 0.0))
-    err << "walk_speed_mps must be > 0 (got " << walk_speed_mps << "); ";
-  if (!(turn_rate > 0.0)) err << "turn_rate must be > 0 (got " << turn_rate << "); ";
-  if (!(arm_raise_s > 0.0))
-    err << "arm_raise_s must be > 0 (got " << arm_raise_s << "); ";
-  const std::string body_err = body.validate();
-  if (!body_err.empty()) err << "body: " << body_err << "; ";
+  errors.Above("walk_speed_mps", walk_speed_mps, 0.0);
+  errors.Above("turn_rate", turn_rate, 0.0);
+  errors.Above("arm_raise_s", arm_raise_s, 0.0);
+  errors.Nested("body", body.validate());
   for (size_t i = 0; i < actions.size(); ++i) {
     const PersonAction& a = actions[i];
     if (a.type == PersonAction::Type::kWalkTo &&
@@ -280,151 +278,91 @@ PersonScriptSpec PaperExperimentScript(const Eigen::Vector2d& lo,
 
 namespace {
 
-class Parser {
- public:
-  explicit Parser(std::string file) : file_(std::move(file)) {}
+using geometry::InputError;
+using geometry::detail::Map;
+using geometry::detail::MapStyle;
+using geometry::detail::Source;
+using geometry::detail::Value;
 
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& problem) const {
-    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
-    throw geometry::InputError(file_, line > 0 ? line : 0, field, problem);
+// Unknown keys get a suggestion; a value is reported on its own line (a block
+// map's first entry), on its key's only when it has none (null).
+constexpr MapStyle kStyle{.suggest_key = true, .value_on_key_line = false};
+
+// The default body scaled to `height_m`; widths and radii of limbs stay.
+void ScaleBody(double height_m, BodyDimensions* b) {
+  const double scale = height_m / b->height_m;
+  b->height_m = height_m;
+  b->head_radius_m *= scale;
+  b->shoulder_height_m *= scale;
+  b->hip_height_m *= scale;
+  b->arm_length_m *= scale;
+  b->step_length_m *= scale;
+}
+
+PersonAction ParseAction(const Value& v) {
+  const Map m(v,
+              {"walk_to", "speed_mps", "turn_to_deg", "stand_s", "raise_hand", "hold_s"},
+              kStyle);
+  const int kinds =
+      m.Has("walk_to") + m.Has("turn_to_deg") + m.Has("stand_s") + m.Has("raise_hand");
+  if (kinds != 1)
+    v.Fail("needs exactly one of walk_to, turn_to_deg, stand_s, raise_hand");
+  const std::optional<Value> speed = m.Get("speed_mps");
+  const std::optional<Value> hold = m.Get("hold_s");
+  if (speed && !m.Has("walk_to")) speed->Fail("only with walk_to");
+  if (hold && !m.Has("raise_hand")) hold->Fail("only with raise_hand");
+  if (const auto w = m.Get("walk_to")) {
+    if (!w->node().IsSequence() || w->node().size() != 2) w->FailGot("expected [x, y]");
+    const double speed_mps = speed ? speed->Positive() : 0.0;
+    return PersonAction::WalkTo(w->Vec2(), speed_mps);
   }
+  if (const auto yaw = m.Get("turn_to_deg"))
+    return PersonAction::TurnTo(DegToRad(yaw->Number()));
+  if (const auto s = m.Get("stand_s")) return PersonAction::Stand(s->NumberAtLeast(0.0));
+  const Value h = m.Need("raise_hand");
+  const std::string side = h.node().IsScalar() ? h.node().Scalar() : "";
+  if (side != "left" && side != "right") h.FailGot("expected left or right");
+  return PersonAction::RaiseHand(side == "left" ? Side::kLeft : Side::kRight,
+                                 hold ? hold->NumberAtLeast(0.0) : 1.0);
+}
 
-  double Number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) Fail(node, field, "expected a number");
-    double v = 0.0;
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(node, field, "expected a number (got " + node.Scalar() + ")");
-    }
-    if (!std::isfinite(v))
-      Fail(node, field, "must be finite (got " + node.Scalar() + ")");
-    return v;
+PersonScriptSpec ParseRoot(const Source& source, const YAML::Node& root) {
+  if (!root.IsMap())
+    throw InputError(source.file, 1, "script",
+                     "expected a mapping (got " + geometry::detail::Describe(root) + ")");
+  const Map m(
+      Value(&source, root, "", 1),
+      {"start", "walk_speed_mps", "turn_rate_deg_s", "arm_raise_s", "body", "actions"},
+      kStyle);
+  PersonScriptSpec spec;
+  const std::optional<Value> start = m.Get("start");
+  if (!start) throw InputError(source.file, 1, "start", "missing");
+  if (!start->node().IsMap()) start->FailGot("expected {x, y, yaw_deg}");
+  const Map xy(*start, {"x", "y", "yaw_deg"}, kStyle);
+  if (!xy.Has("x") || !xy.Has("y")) start->Fail("needs x and y");
+  spec.start_xy = {xy.Need("x").Number(), xy.Need("y").Number()};
+  if (const auto yaw = xy.Get("yaw_deg")) spec.start_yaw = DegToRad(yaw->Number());
+  if (const auto v = m.Get("walk_speed_mps")) spec.walk_speed_mps = v->Positive();
+  if (const auto v = m.Get("turn_rate_deg_s")) spec.turn_rate = DegToRad(v->Positive());
+  if (const auto v = m.Get("arm_raise_s")) spec.arm_raise_s = v->Positive();
+  if (const auto body = m.Get("body")) {
+    const Map b(*body, {"height_m"}, kStyle);
+    if (const auto h = b.Get("height_m")) ScaleBody(h->Positive(), &spec.body);
   }
-
-  double Positive(const YAML::Node& node, const std::string& field) const {
-    const double v = Number(node, field);
-    if (!(v > 0.0)) Fail(node, field, "must be > 0 (got " + node.Scalar() + ")");
-    return v;
-  }
-
-  double NonNegative(const YAML::Node& node, const std::string& field) const {
-    const double v = Number(node, field);
-    if (!(v >= 0.0)) Fail(node, field, "must be >= 0 (got " + node.Scalar() + ")");
-    return v;
-  }
-
-  void OnlyKeys(const YAML::Node& map, const std::string& field,
-                std::initializer_list<const char*> allowed) const {
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      if (std::find_if(allowed.begin(), allowed.end(),
-                       [&](const char* a) { return key == a; }) == allowed.end())
-        Fail(kv.first, field.empty() ? key : field + "." + key, "unknown key");
-    }
-  }
-
-  PersonScriptSpec Parse(const std::string& text) const {
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
-      throw geometry::InputError(file_, e.mark.line + 1, "yaml", e.msg);
-    }
-    if (!root.IsMap())
-      throw geometry::InputError(file_, 1, "script", "expected a mapping");
-    OnlyKeys(
-        root, "",
-        {"start", "walk_speed_mps", "turn_rate_deg_s", "arm_raise_s", "body", "actions"});
-    PersonScriptSpec spec;
-    const YAML::Node start = root["start"];
-    if (!start) throw geometry::InputError(file_, 1, "start", "missing");
-    if (!start.IsMap()) Fail(start, "start", "expected {x, y, yaw_deg}");
-    OnlyKeys(start, "start", {"x", "y", "yaw_deg"});
-    if (!start["x"] || !start["y"]) Fail(start, "start", "needs x and y");
-    spec.start_xy = {Number(start["x"], "start.x"), Number(start["y"], "start.y")};
-    if (start["yaw_deg"])
-      spec.start_yaw = DegToRad(Number(start["yaw_deg"], "start.yaw_deg"));
-    if (root["walk_speed_mps"])
-      spec.walk_speed_mps = Positive(root["walk_speed_mps"], "walk_speed_mps");
-    if (root["turn_rate_deg_s"])
-      spec.turn_rate = DegToRad(Positive(root["turn_rate_deg_s"], "turn_rate_deg_s"));
-    if (root["arm_raise_s"])
-      spec.arm_raise_s = Positive(root["arm_raise_s"], "arm_raise_s");
-    if (const YAML::Node body = root["body"]) {
-      if (!body.IsMap()) Fail(body, "body", "expected a mapping");
-      OnlyKeys(body, "body", {"height_m"});
-      if (body["height_m"]) {
-        const double h = Positive(body["height_m"], "body.height_m");
-        const double scale = h / spec.body.height_m;
-        BodyDimensions& b = spec.body;
-        b.height_m = h;
-        b.head_radius_m *= scale;
-        b.shoulder_height_m *= scale;
-        b.hip_height_m *= scale;
-        b.arm_length_m *= scale;
-        b.step_length_m *= scale;
-      }
-    }
-    const YAML::Node actions = root["actions"];
-    if (actions) {
-      if (!actions.IsSequence()) Fail(actions, "actions", "expected a list");
-      for (size_t i = 0; i < actions.size(); ++i) {
-        const YAML::Node a = actions[i];
-        const std::string field = "actions[" + std::to_string(i) + "]";
-        if (!a.IsMap()) Fail(a, field, "expected a mapping");
-        OnlyKeys(
-            a, field,
-            {"walk_to", "speed_mps", "turn_to_deg", "stand_s", "raise_hand", "hold_s"});
-        const int kinds = (a["walk_to"] ? 1 : 0) + (a["turn_to_deg"] ? 1 : 0) +
-                          (a["stand_s"] ? 1 : 0) + (a["raise_hand"] ? 1 : 0);
-        if (kinds != 1)
-          Fail(a, field,
-               "needs exactly one of walk_to, turn_to_deg, stand_s, raise_hand");
-        if (a["speed_mps"] && !a["walk_to"])
-          Fail(a["speed_mps"], field + ".speed_mps", "only with walk_to");
-        if (a["hold_s"] && !a["raise_hand"])
-          Fail(a["hold_s"], field + ".hold_s", "only with raise_hand");
-        if (const YAML::Node w = a["walk_to"]) {
-          if (!w.IsSequence() || w.size() != 2)
-            Fail(w, field + ".walk_to", "expected [x, y]");
-          const double speed =
-              a["speed_mps"] ? Positive(a["speed_mps"], field + ".speed_mps") : 0.0;
-          spec.actions.push_back(PersonAction::WalkTo(
-              {Number(w[0], field + ".walk_to"), Number(w[1], field + ".walk_to")},
-              speed));
-        } else if (const YAML::Node y = a["turn_to_deg"]) {
-          spec.actions.push_back(
-              PersonAction::TurnTo(DegToRad(Number(y, field + ".turn_to_deg"))));
-        } else if (const YAML::Node s = a["stand_s"]) {
-          spec.actions.push_back(PersonAction::Stand(NonNegative(s, field + ".stand_s")));
-        } else {
-          const YAML::Node h = a["raise_hand"];
-          const std::string side = h.IsScalar() ? h.Scalar() : "";
-          if (side != "left" && side != "right")
-            Fail(h, field + ".raise_hand", "expected left or right (got " + side + ")");
-          const double hold =
-              a["hold_s"] ? NonNegative(a["hold_s"], field + ".hold_s") : 1.0;
-          spec.actions.push_back(
-              PersonAction::RaiseHand(side == "left" ? Side::kLeft : Side::kRight, hold));
-        }
-      }
-    }
-    const std::string problem = spec.validate();
-    if (!problem.empty()) throw geometry::InputError(file_, 0, "script", problem);
-    return spec;
-  }
-
- private:
-  std::string file_;
-};
+  if (const auto actions = m.Get("actions"))
+    for (const Value& a : actions->List()) spec.actions.push_back(ParseAction(a));
+  const std::string problem = spec.validate();
+  if (!problem.empty()) throw InputError(source.file, 0, "script", problem);
+  return spec;
+}
 
 }  // namespace
 
 PersonScriptSpec ParsePersonScript(const std::string& yaml_text,
                                    const std::string& name_for_messages) {
-  return Parser(name_for_messages).Parse(yaml_text);
+  const Source source{name_for_messages, ""};
+  return ParseRoot(
+      source, geometry::detail::LoadYaml(yaml_text, source.file, "yaml: ", "yaml: "));
 }
 
 PersonScriptSpec LoadPersonScript(const std::string& path) {

@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "option_errors.hpp"
+
 namespace vantage::runtime {
 namespace {
 
@@ -33,19 +35,14 @@ void Edge(const std::vector<Eigen::Vector2d>& poly, size_t i, double orientation
   *inward = orientation * Eigen::Vector2d(-d.y(), d.x());  // left of a CCW edge
 }
 
-std::string Trim(std::ostringstream& err) {
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
-}
-
 }  // namespace
 
 std::string Geofence::validate() const {
-  std::ostringstream err;
+  detail::OptionErrors errors;
+  std::ostringstream& err = errors.stream();
   if (floor_xy.size() < 3) {
     err << "floor_xy needs >= 3 vertices (got " << floor_xy.size() << "); ";
-    return Trim(err);
+    return errors.str();
   }
   for (const Eigen::Vector2d& p : floor_xy)
     if (!p.allFinite()) err << "floor_xy has a non-finite vertex; ";
@@ -65,7 +62,7 @@ std::string Geofence::validate() const {
   }
   if (!(z_min < z_max))
     err << "z_min must be < z_max (got " << z_min << ", " << z_max << "); ";
-  return Trim(err);
+  return errors.str();
 }
 
 Geofence Geofence::FromBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
@@ -123,30 +120,23 @@ Eigen::Vector3d Geofence::Clamp(const Eigen::Vector3d& p_in, double margin) cons
 }
 
 std::string SafetyOptions::validate() const {
-  std::ostringstream err;
-  auto non_negative = [&](const char* name, double v) {
-    if (!(v >= 0.0) || !std::isfinite(v))
-      err << name << " must be >= 0 (got " << v << "); ";
-  };
-  non_negative("min_person_distance_m", min_person_distance_m);
-  non_negative("retreat_extra_m", retreat_extra_m);
-  if (!(retreat_turn_rad >= 0.0 && retreat_turn_rad <= 3.1416))
-    err << "retreat_turn_rad must be in [0, pi] (got " << retreat_turn_rad << "); ";
-  non_negative("geofence_margin_m", geofence_margin_m);
-  non_negative("hover_after_lost_s", hover_after_lost_s);
+  detail::OptionErrors errors;
+  errors.NonNegative("min_person_distance_m", min_person_distance_m);
+  errors.NonNegative("retreat_extra_m", retreat_extra_m);
+  errors.InRange("retreat_turn_rad", retreat_turn_rad, 0.0, 3.1416, "[0, pi]");
+  errors.NonNegative("geofence_margin_m", geofence_margin_m);
+  errors.NonNegative("hover_after_lost_s", hover_after_lost_s);
   if (!(land_after_lost_s >= hover_after_lost_s))
-    err << "land_after_lost_s must be >= hover_after_lost_s (got " << land_after_lost_s
-        << "); ";
-  if (!(land_speed_mps > 0.0))
-    err << "land_speed_mps must be > 0 (got " << land_speed_mps << "); ";
-  non_negative("landed_height_m", landed_height_m);
-  non_negative("quad_lost_s", quad_lost_s);
-  non_negative("resume_after_blind_s", resume_after_blind_s);
-  non_negative("blind_descent_s", blind_descent_s);
-  if (!(blind_descent_thrust_fraction >= 0.0 && blind_descent_thrust_fraction < 1.0))
-    err << "blind_descent_thrust_fraction must be in [0, 1) (got "
-        << blind_descent_thrust_fraction << "); ";
-  return Trim(err);
+    errors.stream() << "land_after_lost_s must be >= hover_after_lost_s (got "
+                    << land_after_lost_s << "); ";
+  errors.Above("land_speed_mps", land_speed_mps, 0.0);
+  errors.NonNegative("landed_height_m", landed_height_m);
+  errors.NonNegative("quad_lost_s", quad_lost_s);
+  errors.NonNegative("resume_after_blind_s", resume_after_blind_s);
+  errors.NonNegative("blind_descent_s", blind_descent_s);
+  errors.InRange("blind_descent_thrust_fraction", blind_descent_thrust_fraction, 0.0, 1.0,
+                 "[0, 1)");
+  return errors.str();
 }
 
 std::string_view ToString(FlightMode mode) {

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "option_errors.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/runtime/depth_camera_sim.hpp"
 #include "vantage/runtime/dynamic_scene.hpp"
@@ -131,54 +132,39 @@ std::string JoinPath(const std::string& dir, const std::string& name) {
 }  // namespace
 
 std::string SimulationOptions::validate() const {
-  std::ostringstream err;
-  if (!(duration_s >= 0.0) || !std::isfinite(duration_s))
-    err << "duration_s must be >= 0 (got " << duration_s << "); ";
-  if (!(camera_rate_hz > 0.0 && camera_rate_hz <= 30.0))
-    err << "camera_rate_hz must be in (0, 30] (got " << camera_rate_hz << "); ";
+  detail::OptionErrors errors;
+  std::ostringstream& err = errors.stream();
+  errors.NonNegative("duration_s", duration_s);
+  errors.InRange("camera_rate_hz", camera_rate_hz, 0.0, 30.0, "(0, 30]");
   if (image_width < 16 || image_height < 12 || image_width > 4096 || image_height > 4096)
     err << "image size must be within 16x12..4096x4096 (got " << image_width << "x"
         << image_height << "); ";
-  if (!(control_rate_hz >= 5.0 && control_rate_hz <= 500.0))
-    err << "control_rate_hz must be in [5, 500] (got " << control_rate_hz << "); ";
-  if (!(physics_rate_hz >= 500.0 && physics_rate_hz <= 20000.0))
-    err << "physics_rate_hz must be in [500, 20000] (got " << physics_rate_hz << "); ";
-  if (warmup_frames < 1)
-    err << "warmup_frames must be >= 1 (got " << warmup_frames << "); ";
-  if (!(stand_s > 0.0)) err << "stand_s must be > 0 (got " << stand_s << "); ";
+  errors.InRange("control_rate_hz", control_rate_hz, 5.0, 500.0, "[5, 500]");
+  errors.InRange("physics_rate_hz", physics_rate_hz, 500.0, 20000.0, "[500, 20000]");
+  errors.AtLeast("warmup_frames", warmup_frames, 1);
+  errors.Above("stand_s", stand_s, 0.0);
   if (!(imu_yaw_drift_rate >= 0.0) || !(imu_yaw_random_walk >= 0.0))
     err << "IMU drift parameters must be >= 0; ";
-  if (!(startup_grace_s >= 0.0))
-    err << "startup_grace_s must be >= 0 (got " << startup_grace_s << "); ";
-  if (!(low_pass_reference_hz > 0.0 && low_pass_reference_hz <= 1000.0))
-    err << "low_pass_reference_hz must be in (0, 1000] (got " << low_pass_reference_hz
-        << "); ";
-  if (!(calibration_angle_rad >= 0.0 && calibration_angle_rad <= 0.5))
-    err << "calibration_angle_rad must be in [0, 0.5] (got " << calibration_angle_rad
-        << "); ";
-  if (!(calibration_translation_m >= 0.0 && calibration_translation_m <= 1.0))
-    err << "calibration_translation_m must be in [0, 1] (got "
-        << calibration_translation_m << "); ";
+  errors.AtLeast("startup_grace_s", startup_grace_s, 0.0);
+  errors.InRange("low_pass_reference_hz", low_pass_reference_hz, 0.0, 1000.0,
+                 "(0, 1000]");
+  errors.InRange("calibration_angle_rad", calibration_angle_rad, 0.0, 0.5, "[0, 0.5]");
+  errors.InRange("calibration_translation_m", calibration_translation_m, 0.0, 1.0,
+                 "[0, 1]");
   for (const CameraOutage& c : camera_outages)
     if (c.camera < 0 || !(c.from_s < c.to_s))
       err << "camera_outages: need camera >= 0 and from_s < to_s (got camera " << c.camera
           << ", " << c.from_s << " to " << c.to_s << " s); ";
-  if (!(detection_match_m > 0.0))
-    err << "detection_match_m must be > 0 (got " << detection_match_m << "); ";
-  auto sub = [&](const char* name, const std::string& e) {
-    if (!e.empty()) err << name << ": " << e << "; ";
-  };
-  sub("fusion", fusion.validate());
-  sub("goal", goal.validate());
-  sub("threshold", threshold.validate());
-  sub("low_pass", low_pass.validate());
-  sub("controller", controller.validate());
-  sub("safety", safety.validate());
-  sub("metrics", metrics.validate());
-  if (script) sub("script", script->validate());
-  std::string s = err.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
+  errors.Above("detection_match_m", detection_match_m, 0.0);
+  errors.Nested("fusion", fusion.validate());
+  errors.Nested("goal", goal.validate());
+  errors.Nested("threshold", threshold.validate());
+  errors.Nested("low_pass", low_pass.validate());
+  errors.Nested("controller", controller.validate());
+  errors.Nested("safety", safety.validate());
+  errors.Nested("metrics", metrics.validate());
+  if (script) errors.Nested("script", script->validate());
+  return errors.str();
 }
 
 PlotContext MakePlotContext(const geometry::Scene& scene, const layout::Layout& layout,

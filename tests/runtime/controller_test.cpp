@@ -326,5 +326,15 @@ TEST(Controller, OptionsValidate) {
   EXPECT_NE(e.find("xy_kp"), std::string::npos);
 }
 
+TEST(Controller, OptionsValidateExcludesTheOpenEnds) {
+  ControllerOptions o;
+  o.max_tilt_rad = 0.0;
+  EXPECT_EQ(o.validate(), "max_tilt_rad must be in (0, pi/2) (got 0)");
+  o.max_tilt_rad = 0.5 * kPi;
+  EXPECT_EQ(o.validate(), "max_tilt_rad must be in (0, pi/2) (got 1.5708)");
+  o.max_tilt_rad = 0.4 * kPi;
+  EXPECT_EQ(o.validate(), "");
+}
+
 }  // namespace
 }  // namespace vantage::runtime

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace vantage::runtime {
 namespace {
 
@@ -55,6 +57,15 @@ TEST(GestureRecogniser, NamesAndValidate) {
   GestureOptions o;
   o.hold_frames = 0;
   EXPECT_NE(o.validate(), "");
+}
+
+TEST(GestureRecogniser, ValidateMessages) {
+  GestureOptions o;
+  o.hold_frames = 0;
+  o.hand_above_hip_m = INFINITY;
+  EXPECT_EQ(
+      o.validate(),
+      "hand_above_hip_m must be finite (got inf); hold_frames must be >= 1 (got 0)");
 }
 
 TEST(OffsetFollower, KeepsTheOffsetCapturedAtStart) {

@@ -148,5 +148,28 @@ TEST(GoalOptions, Validate) {
   EXPECT_NE(o.validate().find("averaging_s"), std::string::npos);
 }
 
+TEST(GoalOptions, ValidateNamesTheRangeAndJoinsProblems) {
+  GoalThresholdOptions o;
+  o.yaw_threshold_rad = kPi;  // closed end
+  o.averaging_s = INFINITY;   // "> 0" has no upper end
+  o.position_threshold_m = INFINITY;
+  EXPECT_EQ(o.validate(), "");
+  o.yaw_threshold_rad = 4.0;
+  o.break_duration_s = -1.0;
+  EXPECT_EQ(o.validate(),
+            "yaw_threshold_rad must be in [0, pi] (got 4); break_duration_s must be >= 0 "
+            "(got -1)");
+  o = {};
+  o.averaging_s = NAN;
+  EXPECT_EQ(o.validate(), "averaging_s must be > 0 (got nan)");
+  EXPECT_EQ(GoalLowPassOptions{1.5}.validate(), "weight must be in [0, 1] (got 1.5)");
+  EXPECT_EQ(GoalLowPassOptions{1.0}.validate(), "");
+  GoalPlannerOptions p;
+  p.distance_m = INFINITY;  // unlike the thresholds, must be finite
+  p.height_m = NAN;
+  EXPECT_EQ(p.validate(),
+            "distance_m must be >= 0 (got inf); height_m must be finite (got nan)");
+}
+
 }  // namespace
 }  // namespace vantage::runtime

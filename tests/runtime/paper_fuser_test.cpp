@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace vantage::runtime {
 namespace {
@@ -35,6 +36,16 @@ TEST(PaperFuser, OptionsValidate) {
   const std::string e = o.validate();
   EXPECT_NE(e.find("group_distance_m"), std::string::npos);
   EXPECT_NE(e.find("person_old_weight"), std::string::npos);
+}
+
+TEST(PaperFuser, OptionsValidateCountsAndTimeouts) {
+  PaperFuserOptions o;
+  o.num_quadrotors = -1;
+  o.min_cameras_to_confirm = 0;
+  o.person_timeout_s = INFINITY;  // no upper bound
+  EXPECT_EQ(o.validate(),
+            "num_quadrotors must be >= 0 (got -1); min_cameras_to_confirm must be >= 1 "
+            "(got 0)");
 }
 
 // Hand-computed: sample 1 groups the two heads and averages them; sample 2

@@ -232,6 +232,86 @@ TEST(PersonScript, ReportsBadInputWithFileLineAndField) {
             std::string::npos);
 }
 
+TEST(PersonScript, SuggestsTheKeyThatWasMeant) {
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions:\n  - stnd_s: 3\n"),
+            "bad.yaml:3: actions[0].stnd_s: unknown key (got \"stnd_s\", did you mean "
+            "\"stand_s\"?)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nwalk_sped_mps: 1\n"),
+            "bad.yaml:2: walk_sped_mps: unknown key (got \"walk_sped_mps\", did you "
+            "mean \"walk_speed_mps\"?)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nbody: {height: 1.7}\n"),
+            "bad.yaml:2: body.height: unknown key (got \"height\", did you mean "
+            "\"height_m\"?)");
+  // Nothing close: the allowed keys are listed.
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions:\n  - jump: 3\n"),
+            "bad.yaml:3: actions[0].jump: unknown key (got \"jump\", expected one of: "
+            "walk_to, speed_mps, turn_to_deg, stand_s, raise_hand, hold_s)");
+}
+
+TEST(PersonScript, ReportsAnEmptyValueOnItsKeysLine) {
+  // An empty value has no position of its own; it is on its key's line, not the
+  // next one's.
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nwalk_speed_mps:\nactions: []\n"),
+            "bad.yaml:2: walk_speed_mps: expected a number (got nothing)");
+  EXPECT_EQ(ErrorOf("start:\nactions: []\n"),
+            "bad.yaml:1: start: expected {x, y, yaw_deg} (got nothing)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions:\n  - raise_hand:\n"),
+            "bad.yaml:3: actions[0].raise_hand: expected left or right (got nothing)");
+  // A block map's value is reported on its own line.
+  EXPECT_EQ(ErrorOf("start:\n  x: 0\n  y: q\n"),
+            "bad.yaml:3: start.y: expected a number (got q)");
+}
+
+TEST(PersonScript, SaysWhatItGotForAWrongShape) {
+  EXPECT_EQ(ErrorOf("- stand_s: 1\n"),
+            "bad.yaml:1: script: expected a mapping (got a list of 1 item)");
+  EXPECT_EQ(ErrorOf(""), "bad.yaml:1: script: expected a mapping (got nothing)");
+  EXPECT_EQ(ErrorOf("start: [0, 0]\n"),
+            "bad.yaml:1: start: expected {x, y, yaw_deg} (got a list of 2 items)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nwalk_speed_mps: [1]\n"),
+            "bad.yaml:2: walk_speed_mps: expected a number (got a list of 1 item)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nbody: 1.7\n"),
+            "bad.yaml:2: body: expected a map of keys (got 1.7)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions: {stand_s: 1}\n"),
+            "bad.yaml:2: actions: expected a list (got a map)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions:\n  - stand\n"),
+            "bad.yaml:3: actions[0]: expected a map of keys (got stand)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions:\n  - walk_to: [1, 2, 3]\n"),
+            "bad.yaml:3: actions[0].walk_to: expected [x, y] (got a list of 3 items)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions:\n  - raise_hand: [left]\n"),
+            "bad.yaml:3: actions[0].raise_hand: expected left or right (got a list of 1 "
+            "item)");
+}
+
+TEST(PersonScript, NamesTheBadCoordinate) {
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions:\n  - walk_to: [1, b]\n"),
+            "bad.yaml:3: actions[0].walk_to[1]: expected a number (got b)");
+}
+
+TEST(PersonScript, RejectsDuplicateKeys) {
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nactions:\n  - stand_s: 1\n    stand_s: 2\n"),
+            "bad.yaml:4: actions[0].stand_s: duplicate key (first given on line 3)");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nstart: {x: 1, y: 1}\n"),
+            "bad.yaml:2: start: duplicate key (first given on line 1)");
+}
+
+TEST(PersonScript, QuotedTextIsNotANumber) {
+  EXPECT_EQ(ErrorOf("start: {x: \"1\", y: 0}\n"),
+            "bad.yaml:1: start.x: expected a number (got \"1\")");
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\nwalk_speed_mps: .inf\n"),
+            "bad.yaml:2: walk_speed_mps: must be a finite number (got .inf)");
+}
+
+TEST(PersonScript, ReportsStructuredKeysAsInputErrors) {
+  // An InputError, not yaml-cpp's conversion error: the CLI exits 2 only on the former.
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0}\n[1]: 2\n"),
+            "bad.yaml:2: keys must be plain names (got a list of 1 item)");
+}
+
+TEST(PersonScript, ReportsYamlSyntaxErrorsWithTheirLine) {
+  EXPECT_EQ(ErrorOf("start: {x: 0, y: 0\n").rfind("bad.yaml:2: yaml: ", 0), 0u);
+}
+
 TEST(PersonScript, LoadsFromAFile) {
   const std::string path = testing::TempDir() + "/vantage_person_script_test.yaml";
   {

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "vantage/geometry/units.hpp"
+
 namespace vantage::runtime {
 namespace {
 
@@ -264,6 +268,20 @@ TEST(Safety, OptionsValidate) {
   o.land_after_lost_s = 0.1;  // < hover_after_lost_s
   EXPECT_NE(o.validate().find("land_after_lost_s"), std::string::npos);
   EXPECT_EQ(ToString(FlightMode::kBlindDescent), "blind-descent");
+}
+
+TEST(Safety, OptionsValidateNamesTheRange) {
+  SafetyOptions o;
+  o.blind_descent_thrust_fraction = 0.0;  // closed end
+  o.retreat_turn_rad = geometry::kPi;
+  EXPECT_EQ(o.validate(), "");
+  o.blind_descent_thrust_fraction = 1.0;  // open end
+  EXPECT_EQ(o.validate(), "blind_descent_thrust_fraction must be in [0, 1) (got 1)");
+  o = {};
+  o.land_speed_mps = 0.0;
+  o.quad_lost_s = INFINITY;
+  EXPECT_EQ(o.validate(),
+            "land_speed_mps must be > 0 (got 0); quad_lost_s must be >= 0 (got inf)");
 }
 
 }  // namespace

@@ -75,6 +75,19 @@ TEST(SimulationOptionsTest, ValidateNamesTheBadField) {
                std::invalid_argument);
 }
 
+TEST(SimulationOptionsTest, ValidatePrefixesNestedOptions) {
+  SimulationOptions o;
+  o.control_rate_hz = 500.0;  // closed end
+  o.camera_rate_hz = 30.0;
+  EXPECT_EQ(o.validate(), "");
+  o.camera_rate_hz = 0.0;  // open end
+  o.goal.distance_m = -1.0;
+  o.controller.max_yaw_rate = 0.0;
+  EXPECT_EQ(o.validate(),
+            "camera_rate_hz must be in (0, 30] (got 0); goal: distance_m must be >= 0 "
+            "(got -1); controller: max_yaw_rate must be > 0 (got 0)");
+}
+
 // Closed loop: the quadrotor starts hovering at the area's centre (1 m), the
 // person's goal is 1.5 m in front of the face and 0.6 m above it; after 20 s
 // the quadrotor must have flown there and hold it.

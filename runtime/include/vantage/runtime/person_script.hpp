@@ -107,11 +107,11 @@ class PersonScript {
 // turn, then the centre, turning to pi/2, -pi, pi/2, 0 and finishing at pi/2;
 // every stand lasts `stand_s`. The figure's marker positions and the stand
 // times are not given in the text: these points keep the goal 1.5 m in front
-// inside areas >= 3 m wide; the stand time is a guess (the goal-following error
-// depends strongly on it, as the threshold algorithm needs ~2 s to re-goal).
+// inside areas >= 3 m wide; the stand time is our reading (the goal-following
+// error depends strongly on it; SimulationOptions::stand_s says why 20 s).
 PersonScriptSpec PaperExperimentScript(const Eigen::Vector2d& area_min,
                                        const Eigen::Vector2d& area_max,
-                                       double stand_s = 10.0);
+                                       double stand_s = 20.0);
 
 // YAML person script:
 //   start: {x: 0.5, y: 1.75, yaw_deg: 0}
@@ -124,7 +124,9 @@ PersonScriptSpec PaperExperimentScript(const Eigen::Vector2d& area_min,
 //     - turn_to_deg: 90
 //     - stand_s: 3
 //     - raise_hand: right     # optional hold_s (default 1)
-// Throws geometry::InputError (`file:line: field: problem`) on bad input.
+// Numbers are plain YAML numbers (a quoted "1" is text and rejected); every key
+// at most once. Throws geometry::InputError (`file:line: field: problem (got
+// X)`, unknown keys with a "did you mean") on bad input.
 PersonScriptSpec LoadPersonScript(const std::string& path);
 PersonScriptSpec ParsePersonScript(const std::string& yaml_text,
                                    const std::string& name_for_messages);
