@@ -191,7 +191,8 @@ void Axes(cairo_t* cr, const Panel& p, const std::string& label, double tick_ste
     std::snprintf(buf, sizeof buf, "%.4g", std::abs(y) < 1e-12 ? 0.0 : y);
     Text(cr, p.left - 6, p.v(y) + 4, buf, 1.0, 10.0);
   }
-  Text(cr, p.left + 6, p.top + 14, label, 0.0, 12.0);
+  // Above the box (in the gap between panels): inside it, the series drew over it.
+  Text(cr, p.left + 2, p.top - 5, label, 0.0, 11.0);
 }
 
 void TimeAxis(cairo_t* cr, const Panel& p) {
