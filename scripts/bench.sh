@@ -102,7 +102,9 @@ section_paper_pso() {
 # cameras, grid lower bound, continuous lower bound, sum n, min margin; then the
 # robustness objective, then face mode at each step of PLAN_FACE_STEPS (deg,
 # default "10 1"; 1 deg takes minutes). Env: PLAN_SEEDS (default "1 2 3"),
-# PLAN_OUT (default $BUILD_DIR/bench-plan).
+# PLAN_OUT (default $BUILD_DIR/bench-plan), PLAN_FACE_ALL=1 adds face mode at
+# 10 deg without the paper's goal-over-the-ROI condition (`--face-goal-distance
+# 0`: every direction required; docs/performance.md's 349-camera figure).
 SECTIONS+=(plan)
 section_plan() {
   ensure_built vantage
@@ -124,6 +126,12 @@ section_plan() {
       --face-step "$step" --ilp-time-limit 120 --json --no-progress > "$out/face$step.txt" || true
     runs+=("$out/face$step.txt")
   done
+  if [ "${PLAN_FACE_ALL:-0}" = 1 ]; then
+    "$vantage" plan examples/seed-lab/scene.yaml -o "$out/face-all10.json" --face \
+      --face-step 10 --face-goal-distance 0 --ilp-time-limit 120 --json --no-progress \
+      > "$out/face-all10.txt" || true
+    runs+=("$out/face-all10.txt")
+  fi
   python3 - "${runs[@]}" <<'PY'
 import json, pathlib, sys
 print(f"{'run':<12} {'status':<9} {'cams':>4} {'grid lb':>7} {'cont lb':>7} {'elements':>9} "
