@@ -75,6 +75,8 @@ roi:
   exclude:
     # Behind the door swing: nobody needs to be tracked there.
     - {name: door-swing, min: [7, 0, 0], max: [8, 1, 3]}
+    # Under the table top (0.75 m): no camera above can see there, nor need to.
+    - {name: under-table, min: [1.85, 4.6, 0], max: [2.55, 5.8, 0.75]}
 
 requirements:
   k: 1

@@ -361,7 +361,7 @@ TEST(LoadScene, Office) {
   EXPECT_TRUE(hi.isApprox(Eigen::Vector3f(2.55f, 5.8f, 0.75f), 1e-5f)) << hi.transpose();
   ASSERT_EQ(s.roi.polygons.size(), 1u);
   EXPECT_EQ(s.roi.polygons[0].xy.size(), 6u);
-  EXPECT_EQ(s.roi.exclusions.size(), 1u);
+  EXPECT_EQ(s.roi.exclusions.size(), 2u);  // the door swing, under the table
   EXPECT_TRUE(s.requirements.occlusion);
   EXPECT_FALSE(s.camera.explicit_reduced.has_value());
   EXPECT_EQ(s.camera.ReducedFov().validate(), "");
