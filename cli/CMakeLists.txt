@@ -17,4 +17,6 @@ vantage_set_warnings(vantage)
 install(TARGETS vantage RUNTIME DESTINATION bin)
 # `vantage simulate`: the closed loop on a layout (runtime).
 target_sources(vantage PRIVATE src/verb_simulate.cpp)
+# `vantage track`: replay of a depth recording (runtime).
+target_sources(vantage PRIVATE src/verb_track.cpp)
 target_link_libraries(vantage PRIVATE vantage::runtime)

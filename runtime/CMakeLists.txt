@@ -14,6 +14,7 @@ vantage_module(runtime SOURCES
   src/person_detector.cpp
   src/person_script.cpp
   src/quadrotor_detector.cpp
+  src/recording.cpp
   src/safety.cpp
   src/stabiliser.cpp
   src/types.cpp
@@ -22,6 +23,7 @@ target_link_libraries(vantage_runtime PUBLIC vantage::geometry PRIVATE yaml-cpp)
 # Simulated depth cameras (Embree ray casting, TBB rows): implementation details.
 target_link_libraries(vantage_runtime PRIVATE embree TBB::tbb)
 # Closed-loop simulation, metrics and plots (`vantage simulate`).
-target_sources(vantage_runtime PRIVATE src/simulation.cpp src/metrics.cpp src/plots.cpp)
+target_sources(vantage_runtime PRIVATE src/simulation.cpp src/metrics.cpp src/plots.cpp
+                                      src/tracking.cpp)
 target_link_libraries(vantage_runtime PUBLIC vantage::layout
                       PRIVATE nlohmann_json::nlohmann_json PkgConfig::CAIRO)

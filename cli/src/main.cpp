@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   verbs.push_back(AddVerifyVerb(app));
   verbs.push_back(AddPlanVerb(app));
   verbs.push_back(AddSimulateVerb(app));
+  verbs.push_back(AddTrackVerb(app));
 
   try {
     app.parse(argc, argv);

@@ -32,6 +32,7 @@ struct SimulateArgs {
   std::string fusion = "kalman";
   std::string resolution = "320x240";
   std::string calibration_error;  // "DEG,M"; empty = perfect calibration
+  std::string record;             // depth recording folder; empty = none
   // Defaults are SimulationOptions' own (the help text prints them).
   double duration_s = runtime::SimulationOptions{}.duration_s;
   uint64_t seed = runtime::SimulationOptions{}.seed;
@@ -92,6 +93,7 @@ int RunSimulate(const SimulateArgs& a) {
   o.noise = !a.no_noise;
   o.plots = !a.no_plots;
   o.output_dir = a.output;
+  o.record_dir = a.record;
   if (const std::string e = o.validate(); !e.empty())
     throw geometry::InputError("simulate", 0, "options", e);
 
@@ -143,6 +145,9 @@ int RunSimulate(const SimulateArgs& a) {
         tm.control_ms_per_tick, tm.pipeline_ms_per_period, s.num_cameras);
     if (s.stopped) std::printf("stopped early     (interrupted)\n");
     for (const std::string& f : s.files) std::printf("wrote             %s\n", f.c_str());
+    if (!o.record_dir.empty())
+      std::printf("recorded          %s (%lld frames, %.1f MB)\n", o.record_dir.c_str(),
+                  static_cast<long long>(s.recorded_frames), s.recorded_bytes / 1e6);
   }
   return kExitOk;
 }
@@ -194,6 +199,11 @@ Verb AddSimulateVerb(CLI::App& app) {
                   "pitch, roll and +-M per axis (e.g. 2,0.03: the paper's limits; "
                   "default none)")
       ->type_name("DEG,M");
+  cmd->add_option("--record", a->record,
+                  "also write every camera frame, warm-up included, as a depth recording "
+                  "for `vantage track` (docs/runtime.md; large: ~150 kB per 320x240 "
+                  "frame, 4.6 MB per camera-second at 30 Hz)")
+      ->type_name("DIR");
   cmd->add_flag("--no-noise", a->no_noise,
                 "ideal depth and IMU (no Kinect noise, no drift)");
   cmd->add_flag("--no-plots", a->no_plots, "skip the SVG/PNG plots");

@@ -26,5 +26,6 @@ Verb AddExportVerb(CLI::App& app);
 Verb AddVerifyVerb(CLI::App& app);
 Verb AddPlanVerb(CLI::App& app);      // verb_plan.cpp (set-cover planner helper)
 Verb AddSimulateVerb(CLI::App& app);  // verb_simulate.cpp (closed-loop simulation)
+Verb AddTrackVerb(CLI::App& app);     // verb_track.cpp (replay of a depth recording)
 
 }  // namespace vantage::cli

@@ -16,6 +16,7 @@
 #include "vantage/geometry/units.hpp"
 #include "vantage/runtime/depth_camera_sim.hpp"
 #include "vantage/runtime/dynamic_scene.hpp"
+#include "vantage/runtime/tracking.hpp"
 
 namespace vantage::runtime {
 namespace {
@@ -100,22 +101,6 @@ bool InFov(const geometry::Pose& world_T_camera, const geometry::FovLimits& fov,
            const Eigen::Vector3d& p_world) {
   const Eigen::Vector3d p = world_T_camera.inverse() * p_world;
   return fov.Contains(p.x(), p.y(), p.z());
-}
-
-// The track the loop follows: keep the previous id while it lives, else the
-// most recently updated confirmed one (ties: lowest id).
-std::optional<Track> SelectTrack(const std::vector<Track>& tracks, ObjectKind kind,
-                                 std::optional<int> previous_id) {
-  const Track* best = nullptr;
-  for (const Track& t : tracks) {
-    if (t.kind != kind || t.state != TrackState::kConfirmed) continue;
-    if (previous_id && t.id == *previous_id) return t;
-    if (!best || t.last_update_s > best->last_update_s ||
-        (t.last_update_s == best->last_update_s && t.id < best->id))
-      best = &t;
-  }
-  if (!best) return std::nullopt;
-  return *best;
 }
 
 geometry::Pose PoseOf(const CrazyflieState& s) {
@@ -263,12 +248,6 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   const std::vector<geometry::Pose> poses = layout.Poses();
   const size_t n_cam = poses.size();
   std::vector<std::unique_ptr<SimulatedDepthCamera>> cameras;
-  std::vector<std::unique_ptr<PersonDetector>> person_detectors;
-  std::vector<std::unique_ptr<QuadrotorDetector>> quad_detectors;
-  PersonDetectorOptions pd_options = options.person_detector;
-  pd_options.warmup_frames = options.warmup_frames;
-  QuadrotorDetectorOptions qd_options = options.quadrotor_detector;
-  qd_options.warmup_frames = options.warmup_frames;
   for (size_t i = 0; i < n_cam; ++i) {
     DepthCameraOptions co;
     co.camera_id = static_cast<int>(i);
@@ -283,8 +262,6 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
     co.noise.enabled = options.noise;
     co.noise.seed = detail::MixKey(options.seed, 0x100 + i);
     cameras.push_back(std::make_unique<SimulatedDepthCamera>(renderer, source, co));
-    person_detectors.push_back(std::make_unique<PersonDetector>(pd_options));
-    quad_detectors.push_back(std::make_unique<QuadrotorDetector>(qd_options));
   }
   const geometry::FovLimits full_fov = scene.camera.FullFov();
   // The poses the detectors believe (calibration error; own stream so that the
@@ -303,14 +280,9 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   }
 
   // ---- tracker, goal chain, safety, control ------------------------------------------
-  FusionOptions fusion = options.fusion;
-  std::unique_ptr<Fuser> fuser = MakeFuser(fusion);
-  const GoalPlanner planner(options.goal);
-  GoalThreshold threshold(options.threshold);
-  GoalLowPassOptions lp = options.low_pass;
-  lp.weight = GoalLowPass::WeightForRate(lp.weight, options.low_pass_reference_hz,
-                                         options.control_rate_hz);
-  GoalLowPass low_pass(lp);
+  TrackingPipeline tracker(
+      options, n_cam,
+      options.known_start_facing ? std::optional<double>(spec.start_yaw) : std::nullopt);
   // The geofence is the simulated room (enclosure walls, floor, ceiling); the
   // safety margin keeps the goal 0.3 m off them. The ROI is not a fence: the
   // paper's path puts goals on its boundary (centre stand facing -pi).
@@ -320,14 +292,18 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   Safety safety(options.safety, fence);
   Controller controller(options.controller);
 
+  RecordingWriter recorder;
+  if (!options.record_dir.empty()) {
+    std::vector<RecordedCamera> recorded;
+    for (size_t i = 0; i < n_cam; ++i)
+      recorded.push_back(RecordedCamera{static_cast<int>(i), layout.cameras[i].id,
+                                        intrinsics, calibrated[i]});
+    recorder.Open(options.record_dir, std::move(recorded));
+  }
+
   // ---- loop -------------------------------------------------------------------------
-  std::vector<Detection> pending;
   std::vector<double> last_person_match(n_cam, -1e300), last_quad_match(n_cam, -1e300);
-  std::optional<int> person_id, quad_id;
-  std::optional<Track> last_person, last_quad;
   bool safety_started = false;
-  std::deque<std::pair<double, Eigen::Vector3d>> person_history;  // fused, for walking
-  constexpr double kWalkWindowS = 0.5;
   const double control_period = 1.0 / options.control_rate_hz;
   int64_t tick = 0;
   double next_progress = 0.0;
@@ -380,10 +356,9 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
           });
       if (out) continue;
       frame->world_T_camera = calibrated[cam];
-      std::vector<Detection> dets = person_detectors[cam]->Detect(*frame);
-      std::vector<Detection> q = quad_detectors[cam]->Detect(*frame);
-      dets.insert(dets.end(), q.begin(), q.end());
+      const std::vector<Detection> dets = tracker.Detect(cam, *frame);
       if (t_cam >= 0.0) detect_t += Clock::now() - c1;
+      if (recorder.is_open()) recorder.Add(*frame);
       if (frame->timestamp_s >= 0.0) {
         const Eigen::Vector3d head = script->StateAt(frame->timestamp_s).head_world;
         const Eigen::Vector3d quad = model.state().position_world;
@@ -395,7 +370,7 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
               (d.position_world - quad).norm() <= options.detection_match_m)
             last_quad_match[cam] = frame->timestamp_s;
         }
-        pending.insert(pending.end(), dets.begin(), dets.end());
+        tracker.Queue(dets);
       }
       continue;
     }
@@ -410,51 +385,20 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
     advance_model(t);
     ++summary.timing.ticks;
     const auto c0 = Clock::now();
-    const std::vector<Track> tracks = fuser->Update(pending, t);
-    pending.clear();
+    TrackingTick tracked;
+    tracker.Fuse(t, &tracked);
     const auto c1 = Clock::now();
     fuse_t += c1 - c0;
-
-    std::optional<Track> person = SelectTrack(tracks, ObjectKind::kPerson, person_id);
-    std::optional<Track> quad = SelectTrack(tracks, ObjectKind::kQuadrotor, quad_id);
-    if (person) {
-      person_id = person->id;
-      last_person = person;
-    }
-    if (quad) {
-      quad_id = quad->id;
-      last_quad = quad;
-    }
+    const std::optional<Track>& person = tracked.person;
+    const std::optional<Track>& quad = tracked.quad;
+    const std::optional<Track>& last_person = tracker.last_person();
+    const std::optional<Track>& last_quad = tracker.last_quad();
     LogRow row;
     row.time_s = t;
-    // Sign priors for the person detectors (see SimulationOptions).
-    if (tick == 1 && options.known_start_facing)
-      for (auto& d : person_detectors) d->SetYawHint(spec.start_yaw, t);
-    if (person) {
-      person_history.push_back({t, person->position_world});
-      while (person_history.size() > 2 && t - person_history[1].first >= kWalkWindowS)
-        person_history.pop_front();
-      std::optional<double> hint = person->yaw;
-      const auto& [t_old, p_old] = person_history.front();
-      if (t - t_old >= 0.5 * kWalkWindowS) {
-        const Eigen::Vector2d v =
-            (person->position_world - p_old).head<2>() / (t - t_old);
-        if (v.norm() > options.walking_hint_speed_mps) hint = std::atan2(v.y(), v.x());
-      }
-      if (hint)
-        for (auto& d : person_detectors) d->SetYawHint(*hint, t);
-    } else {
-      person_history.clear();
-    }
-    if (person && person->yaw) {
-      row.goal_raw = planner.Goal(person->position_world, *person->yaw);
-      threshold.Update(*row.goal_raw, t);
-    }
-    row.goal_held = threshold.goal();
-    if (person && row.goal_held)
-      row.goal_filtered = low_pass.Update(*row.goal_held);
-    else
-      row.goal_filtered = low_pass.value();
+    tracker.UpdateGoal(t, &tracked);
+    row.goal_raw = tracked.goal_raw;
+    row.goal_held = tracked.goal_held;
+    row.goal_filtered = tracked.goal_filtered;
 
     const double imu_yaw = model.ImuYaw();
     AttitudeCommand cmd;
@@ -518,6 +462,11 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
     }
   }
   summary.simulated_s = summary.log.empty() ? 0.0 : summary.log.back().time_s;
+  if (recorder.is_open()) {
+    recorder.Finish();
+    summary.recorded_frames = recorder.frames();
+    summary.recorded_bytes = recorder.bytes();
+  }
   summary.metrics = ComputeMetrics(summary.log, options.metrics);
 
   // ---- timing ------------------------------------------------------------------------

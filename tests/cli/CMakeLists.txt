@@ -15,3 +15,5 @@ target_compile_definitions(cli_tests PRIVATE
 add_dependencies(cli_tests vantage)
 # `vantage simulate` (closed loop, runtime).
 target_sources(cli_tests PRIVATE verb_simulate_test.cpp)
+# `vantage track` (replay of a `simulate --record` recording).
+target_sources(cli_tests PRIVATE verb_track_test.cpp)

@@ -20,6 +20,8 @@
 //    Controller on the fused quadrotor track and the IMU yaw -> the model's
 //    command (zero-order hold);
 //  - the model is integrated up to every event time in steps <= 1 / physics rate.
+// The detectors, fusion and goal chain are a TrackingPipeline (tracking.hpp),
+// which `vantage track` runs on recorded depth (`record_dir` writes one).
 // The simulated room: the scene's solids plus a closed enclosure (floor at z = 0,
 // four walls and a ceiling 0.3 m clear of the ROI, the rails and the room's
 // solids), so that every depth ray ends on a surface; the safety geofence is
@@ -136,6 +138,12 @@ struct SimulationOptions {
   // missing; every file written atomically; empty = write nothing.
   std::string output_dir;
   bool plots = true;  // write the four plot files (when output_dir is set)
+  // Depth recording (recording.hpp, docs/runtime.md "Depth recordings") of every
+  // delivered camera frame, warm-up included (a replay needs it for the
+  // background), with the poses the detectors believe (calibration error
+  // included); ~150 kB per 320x240 frame. Written to `<dir>.partial` and
+  // renamed to `record_dir` at the end of the run. Empty (default) = off.
+  std::string record_dir;
 
   std::string validate() const;
 };
@@ -169,6 +177,8 @@ struct SimulationSummary {
   int num_cameras = 0;
   std::string path_description;    // "paper experiment (stand 10 s)" or the file
   std::vector<std::string> files;  // written, in order
+  int64_t recorded_frames = 0;     // frames in record_dir (0: not recording)
+  int64_t recorded_bytes = 0;
 };
 
 // Progress: simulated time and the total (s); called from the calling thread,

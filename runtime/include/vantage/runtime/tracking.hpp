@@ -1,0 +1,121 @@
+#pragma once
+// The tracker half of the closed loop, shared by `vantage simulate` (rendered
+// depth) and `vantage track` (recorded depth): per-camera detectors -> pending
+// detections -> Fuser -> selected person/quadrotor tracks -> GoalPlanner ->
+// GoalThreshold -> GoalLowPass, with the person detectors' facing-sign hints
+// (SimulationOptions::known_start_facing, walking_hint_speed_mps).
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vantage/runtime/recording.hpp"
+#include "vantage/runtime/simulation.hpp"
+
+namespace vantage::runtime {
+
+// One control tick's tracker output.
+struct TrackingTick {
+  std::vector<Track> tracks;
+  std::optional<Track> person;  // the followed confirmed tracks this tick
+  std::optional<Track> quad;
+  std::optional<FlatPose> goal_raw;
+  std::optional<FlatPose> goal_held;
+  std::optional<FlatPose> goal_filtered;
+};
+
+// Not thread-safe; one per run.
+class TrackingPipeline {
+ public:
+  // Uses options' fusion, goal, threshold, low_pass (+ reference and control
+  // rates), person/quadrotor detector options (warmup_frames from options) and
+  // walking_hint_speed_mps. `start_yaw` (rad): the facing hint of the first tick.
+  TrackingPipeline(const SimulationOptions& options, size_t num_cameras,
+                   std::optional<double> start_yaw);
+
+  // Camera `camera`'s detectors on one frame (the first warmup_frames frames
+  // build the backgrounds and give none).
+  std::vector<Detection> Detect(size_t camera, const DepthFrame& frame);
+  // Detections for the next Fuse().
+  void Queue(const std::vector<Detection>& detections);
+  // Fuses the queued detections at time t (s) and selects the tracks.
+  void Fuse(double t, TrackingTick* tick);
+  // Facing hints and the goal chain on tick->person.
+  void UpdateGoal(double t, TrackingTick* tick);
+  TrackingTick Tick(double t) {
+    TrackingTick tick;
+    Fuse(t, &tick);
+    UpdateGoal(t, &tick);
+    return tick;
+  }
+  // The latest selected tracks (kept while none is selected).
+  const std::optional<Track>& last_person() const { return last_person_; }
+  const std::optional<Track>& last_quad() const { return last_quad_; }
+
+ private:
+  std::vector<std::unique_ptr<PersonDetector>> person_detectors_;
+  std::vector<std::unique_ptr<QuadrotorDetector>> quad_detectors_;
+  std::unique_ptr<Fuser> fuser_;
+  GoalPlanner planner_;
+  GoalThreshold threshold_;
+  GoalLowPass low_pass_;
+  double walking_hint_speed_mps_;
+  std::optional<double> start_yaw_;
+  bool first_tick_ = true;
+  std::vector<Detection> pending_;
+  std::optional<int> person_id_, quad_id_;
+  std::optional<Track> last_person_, last_quad_;
+  std::deque<std::pair<double, Eigen::Vector3d>> person_history_;  // fused, for walking
+};
+
+// ---- `vantage track`: replay of a depth recording -------------------------------------
+
+struct TrackingOptions {
+  FusionOptions fusion;            // mode default kalman
+  double control_rate_hz = 100.0;  // fusion + goal ticks; [5, 500]
+  int warmup_frames = 30;          // per camera: the first frames build the background
+  // Facing hint of the first tick (rad; the simulator's known_start_facing);
+  // empty = none (each camera assumes it sees the front).
+  std::optional<double> start_yaw;
+  // Everything else (goal, threshold, low-pass, detectors, hints) as simulate's
+  // defaults; fusion, control_rate_hz and warmup_frames above override it.
+  SimulationOptions base;
+  // Output folder for tracks.csv (written atomically, created if missing);
+  // empty = write nothing.
+  std::string output_dir;
+
+  std::string validate() const;
+};
+
+struct TrackingRow {
+  double time_s = 0.0;
+  std::optional<TrackSample> person;
+  std::optional<TrackSample> quad;
+  std::optional<FlatPose> goal_raw;
+  std::optional<FlatPose> goal_held;
+};
+
+struct TrackingSummary {
+  std::vector<TrackingRow> rows;
+  std::vector<int64_t> frames_per_camera;  // header order
+  double duration_s = 0.0;                 // last tick - first tick
+  double person_tracked_s = 0.0;           // ticks with a person track x period
+  int goal_changes = 0;                    // held goal set or moved
+  std::vector<std::string> files;
+};
+
+// Replays `recording` (every camera interleaved by timestamp) through the
+// tracker. Ticks at k / control_rate_hz (k integer) from the last one at or
+// before the first post-warm-up frame to the last frame; a frame with
+// timestamp < tick time is fused at that tick. Throws std::invalid_argument
+// when options.validate() fails, geometry::InputError for an unreadable image,
+// std::runtime_error when tracks.csv cannot be written.
+TrackingSummary RunTracking(const Recording& recording, const TrackingOptions& options);
+
+// tracks.csv text (header first; m, degrees; empty cells for absent values).
+std::string TracksToCsv(const std::vector<TrackingRow>& rows);
+
+}  // namespace vantage::runtime

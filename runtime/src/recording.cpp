@@ -1,0 +1,438 @@
+#include "vantage/runtime/recording.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "vantage/geometry/error.hpp"
+#include "vantage/geometry/units.hpp"
+#include "vantage/runtime/metrics.hpp"
+
+namespace vantage::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct PgmHeader {
+  int width = 0;
+  int height = 0;
+  size_t data_offset = 0;
+};
+
+// Parses "P5 <w> <h> 65535" + one whitespace byte; nullopt-like via `problem`.
+bool ParsePgmHeader(const std::string& bytes, PgmHeader* h, std::string* problem) {
+  size_t pos = 0;
+  auto skip_space = [&] {
+    while (pos < bytes.size()) {
+      if (bytes[pos] == '#') {
+        while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
+      } else if (std::isspace(static_cast<unsigned char>(bytes[pos]))) {
+        ++pos;
+      } else {
+        break;
+      }
+    }
+  };
+  auto number = [&](long* out) {
+    skip_space();
+    const size_t start = pos;
+    long v = 0;
+    while (pos < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[pos])) &&
+           pos - start < 9)
+      v = v * 10 + (bytes[pos++] - '0');
+    if (pos == start) return false;
+    *out = v;
+    return true;
+  };
+  if (bytes.compare(0, 2, "P5") != 0) {
+    *problem = "not a binary PGM (P5)";
+    return false;
+  }
+  pos = 2;
+  long w = 0, hh = 0, maxval = 0;
+  if (!number(&w) || !number(&hh) || !number(&maxval) || pos >= bytes.size() ||
+      !std::isspace(static_cast<unsigned char>(bytes[pos]))) {
+    *problem = "malformed PGM header";
+    return false;
+  }
+  if (maxval != 65535) {
+    *problem = "maxval must be 65535 (got " + std::to_string(maxval) + ")";
+    return false;
+  }
+  if (w <= 0 || hh <= 0) {
+    *problem = "empty image";
+    return false;
+  }
+  h->width = static_cast<int>(w);
+  h->height = static_cast<int>(hh);
+  h->data_offset = pos + 1;
+  return true;
+}
+
+std::string ReadBytes(const fs::path& path, size_t max_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::string s(max_bytes, '\0');
+  in.read(s.data(), static_cast<std::streamsize>(max_bytes));
+  s.resize(static_cast<size_t>(in.gcount()));
+  return s;
+}
+
+json PoseToJson(const geometry::Pose& p) {
+  const geometry::YawPitchRoll ypr = geometry::YprFromRotation(p.linear());
+  const Eigen::Vector3d o = p.translation();
+  return json{{"position", {o.x(), o.y(), o.z()}},
+              {"yaw_deg", geometry::RadToDeg(ypr.yaw)},
+              {"pitch_deg", geometry::RadToDeg(ypr.pitch)},
+              {"roll_deg", geometry::RadToDeg(ypr.roll)}};
+}
+
+// Field access with InputError for index.jsonl.
+class LineReader {
+ public:
+  LineReader(std::string file, int line) : file_(std::move(file)), line_(line) {}
+  [[noreturn]] void Fail(const std::string& field, const std::string& problem) const {
+    throw geometry::InputError(file_, line_, field, problem);
+  }
+  const json& Get(const json& obj, const std::string& key,
+                  const std::string& path) const {
+    if (!obj.is_object()) Fail(path, "expected an object");
+    const auto it = obj.find(key);
+    if (it == obj.end()) Fail(path.empty() ? key : path + "." + key, "missing");
+    return *it;
+  }
+  double Number(const json& obj, const std::string& key, const std::string& path) const {
+    const json& v = Get(obj, key, path);
+    const std::string f = path.empty() ? key : path + "." + key;
+    if (!v.is_number()) Fail(f, "expected a number (got " + v.dump() + ")");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) Fail(f, "must be finite");
+    return d;
+  }
+  int Int(const json& obj, const std::string& key, const std::string& path) const {
+    const json& v = Get(obj, key, path);
+    if (!v.is_number_integer())
+      Fail(path.empty() ? key : path + "." + key,
+           "expected an integer (got " + v.dump() + ")");
+    return v.get<int>();
+  }
+  std::string String(const json& obj, const std::string& key,
+                     const std::string& path) const {
+    const json& v = Get(obj, key, path);
+    if (!v.is_string())
+      Fail(path.empty() ? key : path + "." + key,
+           "expected a string (got " + v.dump() + ")");
+    return v.get<std::string>();
+  }
+
+ private:
+  std::string file_;
+  int line_;
+};
+
+RecordedCamera ParseCamera(const LineReader& r, const json& c, const std::string& path) {
+  RecordedCamera cam;
+  cam.id = r.Int(c, "id", path);
+  cam.name = r.String(c, "name", path);
+  cam.intrinsics.width = r.Int(c, "width", path);
+  cam.intrinsics.height = r.Int(c, "height", path);
+  if (cam.intrinsics.width <= 0 || cam.intrinsics.height <= 0)
+    r.Fail(path + ".width", "image size must be positive (got " +
+                                std::to_string(cam.intrinsics.width) + "x" +
+                                std::to_string(cam.intrinsics.height) + ")");
+  const json& k = r.Get(c, "intrinsics", path);
+  const std::string kp = path + ".intrinsics";
+  cam.intrinsics.fx = r.Number(k, "fx", kp);
+  cam.intrinsics.fy = r.Number(k, "fy", kp);
+  cam.intrinsics.cx = r.Number(k, "cx", kp);
+  cam.intrinsics.cy = r.Number(k, "cy", kp);
+  if (!(cam.intrinsics.fx > 0.0) || !(cam.intrinsics.fy > 0.0))
+    r.Fail(kp + ".fx", "focal lengths must be > 0");
+  const json& p = r.Get(c, "world_T_camera", path);
+  const std::string pp = path + ".world_T_camera";
+  const json& pos = r.Get(p, "position", pp);
+  if (!pos.is_array() || pos.size() != 3 || !pos[0].is_number() || !pos[1].is_number() ||
+      !pos[2].is_number())
+    r.Fail(pp + ".position", "expected [x, y, z] (got " + pos.dump() + ")");
+  const Eigen::Vector3d o(pos[0].get<double>(), pos[1].get<double>(),
+                          pos[2].get<double>());
+  if (!o.allFinite()) r.Fail(pp + ".position", "must be finite");
+  geometry::YawPitchRoll ypr;
+  ypr.yaw = geometry::DegToRad(r.Number(p, "yaw_deg", pp));
+  const double pitch_deg = r.Number(p, "pitch_deg", pp);
+  if (std::abs(pitch_deg) > 90.0)
+    r.Fail(pp + ".pitch_deg",
+           "must be within [-90, 90] degrees (got " + std::to_string(pitch_deg) + ")");
+  ypr.pitch = geometry::DegToRad(pitch_deg);
+  ypr.roll = geometry::DegToRad(r.Number(p, "roll_deg", pp));
+  cam.world_T_camera = geometry::MakeWorldTCamera(o, ypr);
+  return cam;
+}
+
+}  // namespace
+
+const RecordedCamera* Recording::camera(int id) const {
+  for (const RecordedCamera& c : cameras)
+    if (c.id == id) return &c;
+  return nullptr;
+}
+
+std::string EncodeDepthPgm(const DepthImage& image) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.depth.size() != static_cast<size_t>(image.width) * image.height)
+    throw std::invalid_argument("EncodeDepthPgm: inconsistent image size");
+  std::string out = "P5\n" + std::to_string(image.width) + " " +
+                    std::to_string(image.height) + "\n65535\n";
+  const size_t header = out.size();
+  out.resize(header + 2 * image.depth.size());
+  for (size_t i = 0; i < image.depth.size(); ++i) {
+    const double d = image.depth[i];
+    const long mm =
+        std::isfinite(d) && d >= 0.0 && d < 1e6 ? std::lround(d * 1000.0) : -1;
+    if (mm < 0 || mm > 65535)
+      throw std::invalid_argument("EncodeDepthPgm: depth " + std::to_string(d) +
+                                  " m is outside [0, 65.535] m");
+    out[header + 2 * i] = static_cast<char>((mm >> 8) & 0xFF);
+    out[header + 2 * i + 1] = static_cast<char>(mm & 0xFF);
+  }
+  return out;
+}
+
+DepthImage DecodeDepthPgm(const std::string& bytes, const std::string& file) {
+  PgmHeader h;
+  std::string problem;
+  if (!ParsePgmHeader(bytes, &h, &problem))
+    throw geometry::InputError(file, 0, "pgm", problem);
+  const size_t n = static_cast<size_t>(h.width) * h.height;
+  if (bytes.size() != h.data_offset + 2 * n)
+    throw geometry::InputError(file, 0, "pgm",
+                               "expected " + std::to_string(h.data_offset + 2 * n) +
+                                   " bytes for " + std::to_string(h.width) + "x" +
+                                   std::to_string(h.height) + " (got " +
+                                   std::to_string(bytes.size()) + ")");
+  DepthImage image(h.width, h.height);
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + h.data_offset);
+  for (size_t i = 0; i < n; ++i)
+    image.depth[i] = static_cast<float>((p[2 * i] << 8 | p[2 * i + 1]) / 1000.0);
+  return image;
+}
+
+// ---- writer ---------------------------------------------------------------------------
+
+RecordingWriter::~RecordingWriter() {
+  if (open_) {
+    std::error_code ec;
+    fs::remove_all(partial_, ec);
+  }
+}
+
+void RecordingWriter::Open(const std::string& dir, std::vector<RecordedCamera> cameras) {
+  if (open_) throw std::logic_error("RecordingWriter::Open: already open");
+  for (size_t i = 0; i < cameras.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (cameras[i].id == cameras[j].id)
+        throw std::invalid_argument("RecordingWriter: duplicate camera id " +
+                                    std::to_string(cameras[i].id));
+  dir_ = fs::path(dir).lexically_normal().string();
+  while (dir_.size() > 1 && dir_.back() == '/') dir_.pop_back();
+  partial_ = dir_ + ".partial";
+  std::error_code ec;
+  fs::remove_all(partial_, ec);
+  fs::create_directories(partial_, ec);
+  if (ec) throw std::runtime_error("cannot create " + partial_);
+  json cams = json::array();
+  for (const RecordedCamera& c : cameras) {
+    fs::create_directories(fs::path(partial_) / ("cam-" + std::to_string(c.id)), ec);
+    if (ec) throw std::runtime_error("cannot create a camera folder in " + partial_);
+    cams.push_back(json{{"id", c.id},
+                        {"name", c.name},
+                        {"width", c.intrinsics.width},
+                        {"height", c.intrinsics.height},
+                        {"intrinsics",
+                         {{"fx", c.intrinsics.fx},
+                          {"fy", c.intrinsics.fy},
+                          {"cx", c.intrinsics.cx},
+                          {"cy", c.intrinsics.cy}}},
+                        {"world_T_camera", PoseToJson(c.world_T_camera)}});
+  }
+  index_ =
+      json{
+          {"format", kRecordingFormat}, {"version", kRecordingVersion}, {"cameras", cams}}
+          .dump() +
+      "\n";
+  cameras_ = std::move(cameras);
+  next_seq_.assign(cameras_.size(), 0);
+  last_time_.assign(cameras_.size(), -std::numeric_limits<double>::infinity());
+  frames_ = 0;
+  bytes_ = 0;
+  open_ = true;
+}
+
+void RecordingWriter::Add(const DepthFrame& frame) {
+  if (!open_) throw std::logic_error("RecordingWriter::Add: not open");
+  size_t k = 0;
+  while (k < cameras_.size() && cameras_[k].id != frame.camera_id) ++k;
+  if (k == cameras_.size())
+    throw std::invalid_argument("RecordingWriter: unknown camera " +
+                                std::to_string(frame.camera_id));
+  const RecordedCamera& cam = cameras_[k];
+  if (frame.image.width != cam.intrinsics.width ||
+      frame.image.height != cam.intrinsics.height)
+    throw std::invalid_argument("RecordingWriter: image size of camera " +
+                                std::to_string(cam.id) + " differs from its header");
+  if (!(frame.timestamp_s > last_time_[k]) || !std::isfinite(frame.timestamp_s))
+    throw std::invalid_argument("RecordingWriter: timestamps of camera " +
+                                std::to_string(cam.id) + " must increase");
+  char name[64];
+  std::snprintf(name, sizeof(name), "cam-%d/%06lld.pgm", cam.id,
+                static_cast<long long>(next_seq_[k]));
+  const std::string pgm = EncodeDepthPgm(frame.image);
+  const fs::path path = fs::path(partial_) / name;
+  {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f.write(pgm.data(), static_cast<std::streamsize>(pgm.size()));
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+  }
+  index_ +=
+      json{{"camera", cam.id}, {"t", frame.timestamp_s}, {"file", name}}.dump() + "\n";
+  ++next_seq_[k];
+  last_time_[k] = frame.timestamp_s;
+  ++frames_;
+  bytes_ += static_cast<int64_t>(pgm.size());
+}
+
+void RecordingWriter::Finish() {
+  if (!open_) throw std::logic_error("RecordingWriter::Finish: not open");
+  WriteFileAtomically((fs::path(partial_) / "index.jsonl").string(), index_);
+  bytes_ += static_cast<int64_t>(index_.size());
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+  if (ec) throw std::runtime_error("cannot replace " + dir_);
+  fs::rename(partial_, dir_, ec);
+  if (ec) throw std::runtime_error("cannot rename " + partial_ + " to " + dir_);
+  open_ = false;
+}
+
+// ---- loader ---------------------------------------------------------------------------
+
+Recording LoadRecording(const std::string& dir) {
+  Recording rec;
+  rec.dir = dir;
+  const std::string index = (fs::path(dir) / "index.jsonl").string();
+  std::ifstream in(index, std::ios::binary);
+  if (!in) throw geometry::InputError(index, 0, "file", "cannot open");
+  std::string text;
+  int line_no = 0;
+  bool have_header = false;
+  std::vector<double> last_time;
+  while (std::getline(in, text)) {
+    ++line_no;
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const LineReader r(index, line_no);
+    const json v = json::parse(text, nullptr, false);
+    if (v.is_discarded() || !v.is_object()) r.Fail("line", "not a JSON object");
+    if (!have_header) {
+      if (r.String(v, "format", "") != kRecordingFormat)
+        r.Fail("format", std::string("expected \"") + kRecordingFormat + "\" (got " +
+                             v["format"].dump() + ")");
+      if (r.Int(v, "version", "") != kRecordingVersion)
+        r.Fail("version", "unsupported version (got " + v["version"].dump() + ")");
+      const json& cams = r.Get(v, "cameras", "");
+      if (!cams.is_array() || cams.empty())
+        r.Fail("cameras", "expected a non-empty array");
+      for (size_t i = 0; i < cams.size(); ++i) {
+        const std::string path = "cameras[" + std::to_string(i) + "]";
+        RecordedCamera c = ParseCamera(r, cams[i], path);
+        if (rec.camera(c.id))
+          r.Fail(path + ".id", "duplicate camera id (got " + std::to_string(c.id) + ")");
+        rec.cameras.push_back(std::move(c));
+      }
+      last_time.assign(rec.cameras.size(), -std::numeric_limits<double>::infinity());
+      have_header = true;
+      continue;
+    }
+    RecordedFrame f;
+    f.line = line_no;
+    f.camera = r.Int(v, "camera", "");
+    const RecordedCamera* cam = rec.camera(f.camera);
+    if (!cam)
+      r.Fail("camera", "not in the header (got " + std::to_string(f.camera) + ")");
+    const size_t k = static_cast<size_t>(cam - rec.cameras.data());
+    f.timestamp_s = r.Number(v, "t", "");
+    if (!(f.timestamp_s > last_time[k])) {
+      std::ostringstream p;
+      p.precision(17);
+      p << "must be after camera " << f.camera << "'s previous frame at " << last_time[k]
+        << " s (got " << f.timestamp_s << ")";
+      r.Fail("t", p.str());
+    }
+    last_time[k] = f.timestamp_s;
+    f.file = r.String(v, "file", "");
+    const fs::path image = fs::path(dir) / f.file;
+    std::error_code ec;
+    const auto size = fs::file_size(image, ec);
+    if (ec) r.Fail("file", "cannot read " + image.string());
+    PgmHeader h;
+    std::string problem;
+    if (!ParsePgmHeader(ReadBytes(image, 64), &h, &problem))
+      r.Fail("file", f.file + ": " + problem);
+    const size_t expect = h.data_offset + 2 * static_cast<size_t>(h.width) * h.height;
+    if (h.width != cam->intrinsics.width || h.height != cam->intrinsics.height ||
+        size != expect)
+      r.Fail("file", f.file + ": expected a " + std::to_string(cam->intrinsics.width) +
+                         "x" + std::to_string(cam->intrinsics.height) +
+                         " 16-bit image (got " + std::to_string(h.width) + "x" +
+                         std::to_string(h.height) + ", " + std::to_string(size) +
+                         " bytes)");
+    rec.frames.push_back(std::move(f));
+  }
+  if (!have_header) throw geometry::InputError(index, 1, "format", "missing header line");
+  return rec;
+}
+
+// ---- replay ---------------------------------------------------------------------------
+
+RecordedDepthSensor::RecordedDepthSensor(std::shared_ptr<const Recording> recording,
+                                         int camera_id)
+    : recording_(std::move(recording)),
+      camera_id_(camera_id),
+      camera_(recording_->camera(camera_id)) {
+  if (!camera_) throw std::invalid_argument("RecordedDepthSensor: unknown camera");
+  for (const RecordedFrame& f : recording_->frames)
+    if (f.camera == camera_id) frames_.push_back(&f);
+}
+
+double RecordedDepthSensor::next_timestamp_s() const {
+  return next_ < frames_.size() ? frames_[next_]->timestamp_s
+                                : std::numeric_limits<double>::infinity();
+}
+
+std::optional<DepthFrame> RecordedDepthSensor::Next() {
+  if (next_ >= frames_.size()) return std::nullopt;
+  const RecordedFrame& f = *frames_[next_++];
+  const fs::path path = fs::path(recording_->dir) / f.file;
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  const std::string bytes = ec ? std::string() : ReadBytes(path, size);
+  DepthFrame frame;
+  frame.camera_id = camera_id_;
+  frame.timestamp_s = f.timestamp_s;
+  frame.world_T_camera = camera_->world_T_camera;
+  frame.intrinsics = camera_->intrinsics;
+  frame.image = DecodeDepthPgm(bytes, path.string());
+  if (frame.image.width != camera_->intrinsics.width ||
+      frame.image.height != camera_->intrinsics.height)
+    throw geometry::InputError(path.string(), 0, "pgm",
+                               "image size differs from the header");
+  return frame;
+}
+
+}  // namespace vantage::runtime

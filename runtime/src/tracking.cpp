@@ -1,0 +1,259 @@
+#include "vantage/runtime/tracking.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "option_errors.hpp"
+#include "vantage/geometry/units.hpp"
+
+namespace vantage::runtime {
+namespace {
+
+constexpr double kWalkWindowS = 0.5;
+
+// The track the loop follows: keep the previous id while it lives, else the
+// most recently updated confirmed one (ties: lowest id).
+std::optional<Track> SelectTrack(const std::vector<Track>& tracks, ObjectKind kind,
+                                 std::optional<int> previous_id) {
+  const Track* best = nullptr;
+  for (const Track& t : tracks) {
+    if (t.kind != kind || t.state != TrackState::kConfirmed) continue;
+    if (previous_id && t.id == *previous_id) return t;
+    if (!best || t.last_update_s > best->last_update_s ||
+        (t.last_update_s == best->last_update_s && t.id < best->id))
+      best = &t;
+  }
+  if (!best) return std::nullopt;
+  return *best;
+}
+
+GoalLowPassOptions LowPassAtControlRate(const SimulationOptions& o) {
+  GoalLowPassOptions lp = o.low_pass;
+  lp.weight =
+      GoalLowPass::WeightForRate(lp.weight, o.low_pass_reference_hz, o.control_rate_hz);
+  return lp;
+}
+
+bool SameGoal(const FlatPose& a, const FlatPose& b) {
+  return a.position_world == b.position_world && a.yaw == b.yaw;
+}
+
+}  // namespace
+
+TrackingPipeline::TrackingPipeline(const SimulationOptions& options, size_t num_cameras,
+                                   std::optional<double> start_yaw)
+    : fuser_(MakeFuser(options.fusion)),
+      planner_(options.goal),
+      threshold_(options.threshold),
+      low_pass_(LowPassAtControlRate(options)),
+      walking_hint_speed_mps_(options.walking_hint_speed_mps),
+      start_yaw_(start_yaw) {
+  PersonDetectorOptions pd = options.person_detector;
+  pd.warmup_frames = options.warmup_frames;
+  QuadrotorDetectorOptions qd = options.quadrotor_detector;
+  qd.warmup_frames = options.warmup_frames;
+  for (size_t i = 0; i < num_cameras; ++i) {
+    person_detectors_.push_back(std::make_unique<PersonDetector>(pd));
+    quad_detectors_.push_back(std::make_unique<QuadrotorDetector>(qd));
+  }
+}
+
+std::vector<Detection> TrackingPipeline::Detect(size_t camera, const DepthFrame& frame) {
+  std::vector<Detection> dets = person_detectors_.at(camera)->Detect(frame);
+  std::vector<Detection> q = quad_detectors_.at(camera)->Detect(frame);
+  dets.insert(dets.end(), q.begin(), q.end());
+  return dets;
+}
+
+void TrackingPipeline::Queue(const std::vector<Detection>& detections) {
+  pending_.insert(pending_.end(), detections.begin(), detections.end());
+}
+
+void TrackingPipeline::Fuse(double t, TrackingTick* tick) {
+  tick->tracks = fuser_->Update(pending_, t);
+  pending_.clear();
+  tick->person = SelectTrack(tick->tracks, ObjectKind::kPerson, person_id_);
+  tick->quad = SelectTrack(tick->tracks, ObjectKind::kQuadrotor, quad_id_);
+  if (tick->person) {
+    person_id_ = tick->person->id;
+    last_person_ = tick->person;
+  }
+  if (tick->quad) {
+    quad_id_ = tick->quad->id;
+    last_quad_ = tick->quad;
+  }
+}
+
+void TrackingPipeline::UpdateGoal(double t, TrackingTick* tick) {
+  // Sign priors for the person detectors (see SimulationOptions).
+  if (first_tick_ && start_yaw_)
+    for (auto& d : person_detectors_) d->SetYawHint(*start_yaw_, t);
+  first_tick_ = false;
+  const std::optional<Track>& person = tick->person;
+  if (person) {
+    person_history_.push_back({t, person->position_world});
+    while (person_history_.size() > 2 && t - person_history_[1].first >= kWalkWindowS)
+      person_history_.pop_front();
+    std::optional<double> hint = person->yaw;
+    const auto& [t_old, p_old] = person_history_.front();
+    if (t - t_old >= 0.5 * kWalkWindowS) {
+      const Eigen::Vector2d v = (person->position_world - p_old).head<2>() / (t - t_old);
+      if (v.norm() > walking_hint_speed_mps_) hint = std::atan2(v.y(), v.x());
+    }
+    if (hint)
+      for (auto& d : person_detectors_) d->SetYawHint(*hint, t);
+  } else {
+    person_history_.clear();
+  }
+  if (person && person->yaw) {
+    tick->goal_raw = planner_.Goal(person->position_world, *person->yaw);
+    threshold_.Update(*tick->goal_raw, t);
+  }
+  tick->goal_held = threshold_.goal();
+  if (person && tick->goal_held)
+    tick->goal_filtered = low_pass_.Update(*tick->goal_held);
+  else
+    tick->goal_filtered = low_pass_.value();
+}
+
+// ---- replay ---------------------------------------------------------------------------
+
+std::string TrackingOptions::validate() const {
+  detail::OptionErrors errors;
+  errors.InRange("control_rate_hz", control_rate_hz, 5.0, 500.0, "[5, 500]");
+  errors.AtLeast("warmup_frames", warmup_frames, 1);
+  if (start_yaw && !std::isfinite(*start_yaw))
+    errors.stream() << "start_yaw must be finite; ";
+  errors.Nested("fusion", fusion.validate());
+  errors.Nested("base", base.validate());
+  return errors.str();
+}
+
+TrackingSummary RunTracking(const Recording& recording, const TrackingOptions& options) {
+  if (const std::string e = options.validate(); !e.empty())
+    throw std::invalid_argument("TrackingOptions: " + e);
+  SimulationOptions o = options.base;
+  o.fusion = options.fusion;
+  o.control_rate_hz = options.control_rate_hz;
+  o.warmup_frames = options.warmup_frames;
+  const size_t n_cam = recording.cameras.size();
+  TrackingPipeline pipeline(o, n_cam, options.start_yaw);
+  const auto shared = std::make_shared<const Recording>(recording);
+  std::vector<std::unique_ptr<RecordedDepthSensor>> sensors;
+  for (const RecordedCamera& c : recording.cameras)
+    sensors.push_back(std::make_unique<RecordedDepthSensor>(shared, c.id));
+
+  TrackingSummary summary;
+  summary.frames_per_camera.assign(n_cam, 0);
+  // First post-warm-up frame and last frame over all cameras.
+  double t_first = std::numeric_limits<double>::infinity();
+  double t_last = -std::numeric_limits<double>::infinity();
+  {
+    std::vector<int> seen(n_cam, 0);
+    for (const RecordedFrame& f : recording.frames) {
+      const size_t k =
+          static_cast<size_t>(recording.camera(f.camera) - recording.cameras.data());
+      if (seen[k]++ == options.warmup_frames) t_first = std::min(t_first, f.timestamp_s);
+      t_last = std::max(t_last, f.timestamp_s);
+    }
+  }
+  const double period = 1.0 / options.control_rate_hz;
+  int64_t tick =
+      std::isfinite(t_first) ? static_cast<int64_t>(std::floor(t_first / period)) : 0;
+  const bool any_tick = std::isfinite(t_first);
+  std::vector<int64_t> frame_index(n_cam, 0);
+  while (any_tick) {
+    double t_cam = std::numeric_limits<double>::infinity();
+    size_t cam = 0;
+    for (size_t i = 0; i < n_cam; ++i) {
+      const double ti = sensors[i]->next_timestamp_s();
+      if (ti < t_cam) {
+        t_cam = ti;
+        cam = i;
+      }
+    }
+    const double t_tick = static_cast<double>(tick) * period;
+    if (t_tick > t_last + 1e-9) break;
+    if (t_cam < t_tick) {
+      std::optional<DepthFrame> frame = sensors[cam]->Next();
+      if (!frame) continue;
+      const std::vector<Detection> dets = pipeline.Detect(cam, *frame);
+      if (frame_index[cam]++ >= options.warmup_frames) pipeline.Queue(dets);
+      continue;
+    }
+    ++tick;
+    const TrackingTick out = pipeline.Tick(t_tick);
+    TrackingRow row;
+    row.time_s = t_tick;
+    if (out.person)
+      row.person =
+          TrackSample{out.person->id, out.person->position_world, out.person->yaw};
+    if (out.quad)
+      row.quad = TrackSample{out.quad->id, out.quad->position_world, std::nullopt};
+    row.goal_raw = out.goal_raw;
+    row.goal_held = out.goal_held;
+    if (row.person) summary.person_tracked_s += period;
+    const std::optional<FlatPose> prev =
+        summary.rows.empty() ? std::nullopt : summary.rows.back().goal_held;
+    if (row.goal_held && (!prev || !SameGoal(*prev, *row.goal_held)))
+      ++summary.goal_changes;
+    summary.rows.push_back(std::move(row));
+  }
+  // Every recorded frame (frames after the last tick are read but not fused).
+  for (size_t i = 0; i < n_cam; ++i)
+    summary.frames_per_camera[i] = static_cast<int64_t>(sensors[i]->num_frames());
+  if (!summary.rows.empty())
+    summary.duration_s = summary.rows.back().time_s - summary.rows.front().time_s;
+
+  if (!options.output_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(options.output_dir, ec);
+    if (ec) throw std::runtime_error("cannot create " + options.output_dir);
+    const std::string path =
+        (std::filesystem::path(options.output_dir) / "tracks.csv").string();
+    WriteFileAtomically(path, TracksToCsv(summary.rows));
+    summary.files.push_back(path);
+  }
+  return summary;
+}
+
+std::string TracksToCsv(const std::vector<TrackingRow>& rows) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "t,person_id,person_x,person_y,person_z,person_yaw_deg,"
+         "quad_id,quad_x,quad_y,quad_z,"
+         "goal_raw_x,goal_raw_y,goal_raw_z,goal_raw_yaw_deg,"
+         "goal_held_x,goal_held_y,goal_held_z,goal_held_yaw_deg\n";
+  auto pose = [&](const std::optional<FlatPose>& g) {
+    if (!g) {
+      out << ",,,,";
+      return;
+    }
+    out << ',' << g->position_world.x() << ',' << g->position_world.y() << ','
+        << g->position_world.z() << ',' << geometry::RadToDeg(g->yaw);
+  };
+  for (const TrackingRow& r : rows) {
+    out << r.time_s;
+    if (r.person) {
+      out << ',' << r.person->id << ',' << r.person->position_world.x() << ','
+          << r.person->position_world.y() << ',' << r.person->position_world.z() << ',';
+      if (r.person->yaw) out << geometry::RadToDeg(*r.person->yaw);
+    } else {
+      out << ",,,,,";
+    }
+    if (r.quad)
+      out << ',' << r.quad->id << ',' << r.quad->position_world.x() << ','
+          << r.quad->position_world.y() << ',' << r.quad->position_world.z();
+    else
+      out << ",,,,";
+    pose(r.goal_raw);
+    pose(r.goal_held);
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace vantage::runtime

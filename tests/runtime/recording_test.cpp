@@ -1,0 +1,262 @@
+// Depth recordings: PGM encoding, writer -> loader round trip, the partial
+// folder, index errors with file:line, replay order.
+
+#include "vantage/runtime/recording.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "vantage/geometry/error.hpp"
+#include "vantage/geometry/units.hpp"
+
+namespace vantage::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+class RecordingTest : public ::testing::Test {
+ protected:
+  RecordingTest()
+      : root_(fs::temp_directory_path() /
+              ("vantage_recording_test_" + std::to_string(::getpid()))) {
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  ~RecordingTest() override { fs::remove_all(root_); }
+
+  static RecordedCamera Camera(int id, double yaw_deg, double pitch_deg, double roll_deg,
+                               const Eigen::Vector3d& position) {
+    RecordedCamera c;
+    c.id = id;
+    c.name = "cam" + std::to_string(id);
+    c.intrinsics.width = 4;
+    c.intrinsics.height = 3;
+    c.intrinsics.fx = 3.25 + id;
+    c.intrinsics.fy = 3.5;
+    c.intrinsics.cx = 1.5;
+    c.intrinsics.cy = 1.0 + 0.1 * id;
+    c.world_T_camera = geometry::MakeWorldTCamera(
+        position, {geometry::DegToRad(yaw_deg), geometry::DegToRad(pitch_deg),
+                   geometry::DegToRad(roll_deg)});
+    return c;
+  }
+  static DepthFrame Frame(int camera, double t, float fill) {
+    DepthFrame f;
+    f.camera_id = camera;
+    f.timestamp_s = t;
+    f.image = DepthImage(4, 3, fill);
+    f.image.at(0, 0) = 0.0f;  // missing stays missing
+    return f;
+  }
+  // Two cameras, frames of camera 0 at -0.1, 0.1 + 0.2, 0.7 and camera 1 at 0.05.
+  std::string WriteSample(const std::string& name) {
+    const std::string dir = (root_ / name).string();
+    RecordingWriter w;
+    w.Open(dir, {Camera(0, 30.0, 20.0, 5.0, {1.0, 2.0, 2.5}),
+                 Camera(3, -120.0, 35.0, 0.0, {-0.5, 4.25, 2.0})});
+    w.Add(Frame(0, -0.1, 1.0f));
+    w.Add(Frame(3, 0.05, 2.0f));
+    w.Add(Frame(0, 0.1 + 0.2, 3.0f));
+    w.Add(Frame(0, 0.7, 4.0f));
+    w.Finish();
+    return dir;
+  }
+  static std::vector<std::string> Lines(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    return lines;
+  }
+  static void WriteLines(const std::string& path, const std::vector<std::string>& lines) {
+    std::ofstream out(path, std::ios::trunc);
+    for (const std::string& l : lines) out << l << "\n";
+  }
+  // The message LoadRecording throws (empty: none).
+  static std::string LoadError(const std::string& dir) {
+    try {
+      LoadRecording(dir);
+    } catch (const geometry::InputError& e) {
+      return e.what();
+    }
+    return {};
+  }
+
+  fs::path root_;
+};
+
+TEST_F(RecordingTest, PgmRoundTripQuantisesToMillimetres) {
+  DepthImage image(3, 2);
+  image.at(0, 0) = 0.0f;      // missing
+  image.at(1, 0) = 1.2344f;   // -> 1234 mm
+  image.at(2, 0) = 1.2346f;   // -> 1235 mm
+  image.at(0, 1) = 0.0004f;   // -> 0 mm
+  image.at(1, 1) = 65.535f;   // largest storable
+  image.at(2, 1) = 3.99951f;  // -> 4000 mm
+  const std::string pgm = EncodeDepthPgm(image);
+  const std::string header = "P5\n3 2\n65535\n";
+  ASSERT_EQ(pgm.size(), header.size() + 2 * 6);
+  EXPECT_EQ(pgm.substr(0, header.size()), header);
+  // Big-endian: 1234 = 0x04D2.
+  EXPECT_EQ(static_cast<unsigned char>(pgm[header.size() + 2]), 0x04);
+  EXPECT_EQ(static_cast<unsigned char>(pgm[header.size() + 3]), 0xD2);
+  const DepthImage back = DecodeDepthPgm(pgm, "x.pgm");
+  ASSERT_EQ(back.width, 3);
+  ASSERT_EQ(back.height, 2);
+  const int expect_mm[6] = {0, 1234, 1235, 0, 65535, 4000};
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(back.depth[i], static_cast<float>(expect_mm[i] / 1000.0)) << i;
+  EXPECT_EQ(back.depth[0], 0.0f);
+  // Encoding the decoded image is the identity.
+  EXPECT_EQ(EncodeDepthPgm(back), pgm);
+
+  for (float bad : {65.536f, 100.0f, -0.01f, std::nanf(""), INFINITY}) {
+    DepthImage b(1, 1, bad);
+    EXPECT_THROW(EncodeDepthPgm(b), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(DecodeDepthPgm("P2\n1 1\n65535\n00", "a.pgm"), geometry::InputError);
+  EXPECT_THROW(DecodeDepthPgm("P5\n1 1\n255\n0", "a.pgm"), geometry::InputError);
+  EXPECT_THROW(DecodeDepthPgm("P5\n2 1\n65535\n00", "a.pgm"), geometry::InputError);
+}
+
+TEST_F(RecordingTest, WriterLoaderRoundTrip) {
+  const std::string dir = WriteSample("rec");
+  const Recording rec = LoadRecording(dir);
+  ASSERT_EQ(rec.cameras.size(), 2u);
+  const RecordedCamera want[2] = {Camera(0, 30.0, 20.0, 5.0, {1.0, 2.0, 2.5}),
+                                  Camera(3, -120.0, 35.0, 0.0, {-0.5, 4.25, 2.0})};
+  for (int i = 0; i < 2; ++i) {
+    const RecordedCamera& c = rec.cameras[i];
+    EXPECT_EQ(c.id, want[i].id);
+    EXPECT_EQ(c.name, want[i].name);
+    EXPECT_EQ(c.intrinsics.width, 4);
+    EXPECT_EQ(c.intrinsics.height, 3);
+    EXPECT_EQ(c.intrinsics.fx, want[i].intrinsics.fx);
+    EXPECT_EQ(c.intrinsics.fy, want[i].intrinsics.fy);
+    EXPECT_EQ(c.intrinsics.cx, want[i].intrinsics.cx);
+    EXPECT_EQ(c.intrinsics.cy, want[i].intrinsics.cy);
+    EXPECT_TRUE(c.world_T_camera.translation().isApprox(
+        want[i].world_T_camera.translation(), 1e-15));
+    EXPECT_LT((c.world_T_camera.linear() - want[i].world_T_camera.linear()).norm(),
+              1e-12);
+  }
+  ASSERT_EQ(rec.frames.size(), 4u);
+  // Timestamps round-trip exactly (0.1 + 0.2 is not 0.3).
+  EXPECT_EQ(rec.frames[0].timestamp_s, -0.1);
+  EXPECT_EQ(rec.frames[1].timestamp_s, 0.05);
+  EXPECT_EQ(rec.frames[2].timestamp_s, 0.1 + 0.2);
+  EXPECT_EQ(rec.frames[3].timestamp_s, 0.7);
+  EXPECT_EQ(rec.frames[0].file, "cam-0/000000.pgm");
+  EXPECT_EQ(rec.frames[1].file, "cam-3/000000.pgm");
+  EXPECT_EQ(rec.frames[3].file, "cam-0/000002.pgm");
+  EXPECT_EQ(rec.frames[3].line, 5);
+  EXPECT_EQ(rec.frames[1].camera, 3);
+  // The header line carries the documented keys.
+  const std::vector<std::string> lines = Lines(dir + "/index.jsonl");
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_THAT(lines[0], HasSubstr("\"format\":\"vantage-depth-recording\""));
+  EXPECT_THAT(lines[0], HasSubstr("\"version\":1"));
+  EXPECT_THAT(lines[0], HasSubstr("\"yaw_deg\":"));
+}
+
+TEST_F(RecordingTest, PartialFolderIsRenamedOnlyOnFinish) {
+  const std::string dir = (root_ / "run").string();
+  fs::create_directories(dir);
+  { std::ofstream(dir + "/old.txt") << "previous"; }
+  {
+    RecordingWriter w;
+    w.Open(dir, {Camera(0, 0.0, 0.0, 0.0, {0.0, 0.0, 1.0})});
+    w.Add(Frame(0, 0.0, 1.0f));
+    EXPECT_TRUE(fs::exists(dir + ".partial/cam-0/000000.pgm"));
+    EXPECT_FALSE(fs::exists(dir + "/index.jsonl"));
+    EXPECT_TRUE(fs::exists(dir + "/old.txt"));
+    // Destroyed unfinished (a failed run): the old folder stays, no partial left.
+  }
+  EXPECT_TRUE(fs::exists(dir + "/old.txt"));
+  EXPECT_FALSE(fs::exists(dir + ".partial"));
+  RecordingWriter w;
+  w.Open(dir, {Camera(0, 0.0, 0.0, 0.0, {0.0, 0.0, 1.0})});
+  w.Add(Frame(0, 0.0, 1.0f));
+  EXPECT_THROW(w.Add(Frame(0, 0.0, 1.0f)), std::invalid_argument);  // same time
+  EXPECT_THROW(w.Add(Frame(5, 1.0, 1.0f)), std::invalid_argument);  // unknown camera
+  w.Finish();
+  EXPECT_FALSE(fs::exists(dir + ".partial"));
+  EXPECT_FALSE(fs::exists(dir + "/old.txt"));
+  EXPECT_TRUE(fs::exists(dir + "/index.jsonl"));
+  EXPECT_EQ(LoadRecording(dir).frames.size(), 1u);
+}
+
+TEST_F(RecordingTest, BadIndexLinesGiveFileAndLine) {
+  const std::string dir = WriteSample("bad");
+  const std::string index = dir + "/index.jsonl";
+  const std::vector<std::string> good = Lines(index);
+  auto with_line = [&](size_t i, const std::string& text) {
+    std::vector<std::string> l = good;
+    l[i] = text;
+    WriteLines(index, l);
+    return LoadError(dir);
+  };
+  EXPECT_THAT(with_line(3, "{\"camera\": 0, \"t\": 0.5"),
+              StartsWith(index + ":4: line:"));
+  EXPECT_THAT(
+      with_line(2, "{\"camera\": 0, \"t\": \"x\", \"file\": \"cam-0/000001.pgm\"}"),
+      StartsWith(index + ":3: t:"));
+  EXPECT_THAT(with_line(2, "{\"camera\": 7, \"t\": 0.3, \"file\": \"cam-0/000001.pgm\"}"),
+              StartsWith(index + ":3: camera:"));
+  // Not after the same camera's previous frame (-0.1 s).
+  EXPECT_THAT(
+      with_line(2, "{\"camera\": 0, \"t\": -0.1, \"file\": \"cam-0/000001.pgm\"}"),
+      StartsWith(index + ":3: t:"));
+  EXPECT_THAT(with_line(2, "{\"camera\": 0, \"t\": 0.3, \"file\": \"cam-0/none.pgm\"}"),
+              StartsWith(index + ":3: file:"));
+  EXPECT_THAT(with_line(0, "{\"format\": \"other\", \"version\": 1, \"cameras\": []}"),
+              StartsWith(index + ":1: format:"));
+  WriteLines(index, good);
+  EXPECT_EQ(LoadError(dir), "");
+  // A wrong-sized image.
+  DepthImage small(2, 3, 1.0f);
+  { std::ofstream(dir + "/cam-0/000002.pgm", std::ios::binary) << EncodeDepthPgm(small); }
+  EXPECT_THAT(LoadError(dir), StartsWith(index + ":5: file: cam-0/000002.pgm"));
+  // No index at all.
+  EXPECT_THAT(LoadError((root_ / "missing").string()), HasSubstr("index.jsonl"));
+}
+
+TEST_F(RecordingTest, RecordedSensorReplaysOneCameraInOrder) {
+  const std::string dir = WriteSample("replay");
+  const auto rec = std::make_shared<const Recording>(LoadRecording(dir));
+  RecordedDepthSensor s0(rec, 0);
+  EXPECT_EQ(s0.camera_id(), 0);
+  EXPECT_EQ(s0.num_frames(), 3u);
+  const double times[3] = {-0.1, 0.1 + 0.2, 0.7};
+  const float fills[3] = {1.0f, 3.0f, 4.0f};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(s0.next_timestamp_s(), times[i]);
+    const std::optional<DepthFrame> f = s0.Next();
+    ASSERT_TRUE(f) << i;
+    EXPECT_EQ(f->camera_id, 0);
+    EXPECT_EQ(f->timestamp_s, times[i]);
+    EXPECT_EQ(f->intrinsics.fx, 3.25);
+    EXPECT_TRUE(f->world_T_camera.isApprox(rec->cameras[0].world_T_camera));
+    ASSERT_EQ(f->image.width, 4);
+    EXPECT_EQ(f->image.at(0, 0), 0.0f);
+    EXPECT_EQ(f->image.at(3, 2), fills[i]);
+  }
+  EXPECT_FALSE(s0.Next());
+  EXPECT_TRUE(std::isinf(s0.next_timestamp_s()));
+  RecordedDepthSensor s3(rec, 3);
+  const std::optional<DepthFrame> f = s3.Next();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->timestamp_s, 0.05);
+  EXPECT_EQ(f->image.at(1, 1), 2.0f);
+  EXPECT_FALSE(s3.Next());
+}
+
+}  // namespace
+}  // namespace vantage::runtime
