@@ -10,34 +10,20 @@
 #include <sstream>
 
 #include "cli_runner.hpp"
-#include "vantage/geometry/scene_io.hpp"
-#include "vantage/geometry/units.hpp"
-#include "vantage/layout/layout_io.hpp"
+#include "standing_person_run.hpp"
 
 namespace vantage::cli::testing {
 namespace {
 
-using geometry::DegToRad;
 using ::testing::HasSubstr;
 
 class Simulate : public ::testing::Test {
  protected:
   Simulate() : dir_("vantage_cli_simulate") {
-    scene_path_ = std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
-    const geometry::Scene scene = geometry::LoadScene(scene_path_);
-    // Four cameras mid-edge looking inwards, 25 deg down.
-    const layout::Layout layout =
-        layout::LayoutFromRailStates(scene, {{"lab", {1.5, DegToRad(25.0), 0.0}},
-                                             {"lab", {4.75, DegToRad(25.0), 0.0}},
-                                             {"lab", {8.0, DegToRad(25.0), 0.0}},
-                                             {"lab", {11.0, DegToRad(25.0), 0.0}}});
-    layout_path_ = dir_ / "layout.json";
-    layout::SaveLayout(layout, layout_path_);
-    path_file_ = dir_ / "stand.yaml";
-    WriteFile(path_file_,
-              "start: {x: 1.0, y: 1.75, yaw_deg: 0}\n"
-              "actions:\n"
-              "  - stand_s: 3\n");
+    const StandingPersonRun run = WriteStandingPersonRun(dir_);
+    scene_path_ = run.scene_path;
+    layout_path_ = run.layout_path;
+    path_file_ = run.path_file;
   }
   std::vector<std::string> Args(const std::string& out) const {
     return {"simulate", scene_path_,    layout_path_, "--path",

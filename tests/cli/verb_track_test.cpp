@@ -12,14 +12,11 @@
 #include <sstream>
 
 #include "cli_runner.hpp"
-#include "vantage/geometry/scene_io.hpp"
-#include "vantage/geometry/units.hpp"
-#include "vantage/layout/layout_io.hpp"
+#include "standing_person_run.hpp"
 
 namespace vantage::cli::testing {
 namespace {
 
-using geometry::DegToRad;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
@@ -51,20 +48,10 @@ std::vector<std::map<std::string, std::string>> ParseCsv(const std::string& text
 class Track : public ::testing::Test {
  protected:
   Track() : dir_("vantage_cli_track") {
-    scene_path_ = std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
-    const geometry::Scene scene = geometry::LoadScene(scene_path_);
-    const layout::Layout layout =
-        layout::LayoutFromRailStates(scene, {{"lab", {1.5, DegToRad(25.0), 0.0}},
-                                             {"lab", {4.75, DegToRad(25.0), 0.0}},
-                                             {"lab", {8.0, DegToRad(25.0), 0.0}},
-                                             {"lab", {11.0, DegToRad(25.0), 0.0}}});
-    layout_path_ = dir_ / "layout.json";
-    layout::SaveLayout(layout, layout_path_);
-    const std::string path_file = dir_ / "stand.yaml";
-    WriteFile(path_file,
-              "start: {x: 1.0, y: 1.75, yaw_deg: 0}\n"
-              "actions:\n"
-              "  - stand_s: 3\n");
+    const StandingPersonRun run = WriteStandingPersonRun(dir_);
+    scene_path_ = run.scene_path;
+    layout_path_ = run.layout_path;
+    const std::string path_file = run.path_file;
     record_ = dir_ / "rec";
     sim_out_ = dir_ / "sim";
     const CliResult r = RunVantage(
