@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "fusion_argument.hpp"
 #include "signals.hpp"
 #include "vantage/geometry/error.hpp"
 #include "vantage/geometry/scene_io.hpp"
@@ -24,6 +25,8 @@
 namespace vantage::cli {
 namespace {
 
+const runtime::SimulationOptions kDefaults;
+
 struct SimulateArgs {
   std::string scene_path;
   std::string layout_path;
@@ -34,13 +37,13 @@ struct SimulateArgs {
   std::string calibration_error;  // "DEG,M"; empty = perfect calibration
   std::string record;             // depth recording folder; empty = none
   // Defaults are SimulationOptions' own (the help text prints them).
-  double duration_s = runtime::SimulationOptions{}.duration_s;
-  uint64_t seed = runtime::SimulationOptions{}.seed;
-  double camera_rate_hz = runtime::SimulationOptions{}.camera_rate_hz;
-  double control_rate_hz = runtime::SimulationOptions{}.control_rate_hz;
-  double stand_s = runtime::SimulationOptions{}.stand_s;
-  double goal_filter_hz = runtime::SimulationOptions{}.low_pass_reference_hz;
-  double max_speed_mps = runtime::SimulationOptions{}.controller.max_speed_mps;
+  double duration_s = kDefaults.duration_s;
+  uint64_t seed = kDefaults.seed;
+  double camera_rate_hz = kDefaults.camera_rate_hz;
+  double control_rate_hz = kDefaults.control_rate_hz;
+  double stand_s = kDefaults.stand_s;
+  double goal_filter_hz = kDefaults.low_pass_reference_hz;
+  double max_speed_mps = kDefaults.controller.max_speed_mps;
   bool no_noise = false;
   bool no_plots = false;
   bool json = false;
@@ -73,11 +76,7 @@ void ParseCalibrationError(const std::string& text, double* angle_rad, double* s
 
 int RunSimulate(const SimulateArgs& a) {
   runtime::SimulationOptions o;
-  const std::optional<runtime::FusionMode> mode = runtime::ParseFusionMode(a.fusion);
-  if (!mode)
-    throw geometry::InputError("simulate", 0, "--fusion",
-                               "expected paper or kalman (got " + a.fusion + ")");
-  o.fusion.mode = *mode;
+  o.fusion.mode = FusionModeArgument("simulate", a.fusion);
   ParseResolution(a.resolution, &o.image_width, &o.image_height);
   if (!a.calibration_error.empty())
     ParseCalibrationError(a.calibration_error, &o.calibration_angle_rad,

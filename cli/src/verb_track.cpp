@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "fusion_argument.hpp"
 #include "vantage/geometry/error.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
@@ -25,21 +26,17 @@ struct TrackArgs {
   std::string recording;
   std::string output = "tracking";
   std::string fusion = "kalman";
-  // Defaults are TrackingOptions' own (the help text prints them).
-  double control_rate_hz = runtime::TrackingOptions{}.control_rate_hz;
-  int warmup_frames = runtime::TrackingOptions{}.warmup_frames;
+  // Defaults are the tracker's own (the help text prints them).
+  double control_rate_hz = runtime::SimulationOptions{}.control_rate_hz;
+  int warmup_frames = runtime::SimulationOptions{}.warmup_frames;
   std::optional<double> start_yaw_deg;
 };
 
 int RunTrack(const TrackArgs& a) {
   runtime::TrackingOptions o;
-  const std::optional<runtime::FusionMode> mode = runtime::ParseFusionMode(a.fusion);
-  if (!mode)
-    throw geometry::InputError("track", 0, "--fusion",
-                               "expected paper or kalman (got " + a.fusion + ")");
-  o.fusion.mode = *mode;
-  o.control_rate_hz = a.control_rate_hz;
-  o.warmup_frames = a.warmup_frames;
+  o.pipeline.fusion.mode = FusionModeArgument("track", a.fusion);
+  o.pipeline.control_rate_hz = a.control_rate_hz;
+  o.pipeline.warmup_frames = a.warmup_frames;
   if (a.start_yaw_deg) o.start_yaw = geometry::DegToRad(*a.start_yaw_deg);
   o.output_dir = a.output;
   if (const std::string e = o.validate(); !e.empty())
@@ -68,11 +65,11 @@ int RunTrack(const TrackArgs& a) {
                 static_cast<long long>(s.frames_per_camera[i]),
                 i + 1 < s.frames_per_camera.size() ? "," : "\n");
   std::printf("fusion            %s @ %.0f Hz, warm-up %d frames per camera\n",
-              a.fusion.c_str(), o.control_rate_hz, o.warmup_frames);
+              a.fusion.c_str(), a.control_rate_hz, a.warmup_frames);
   std::printf("duration          %.2f s (%zu ticks)\n", s.duration_s, s.rows.size());
   std::printf("person tracked    %.2f s (%.0f %%)\n", s.person_tracked_s,
               s.rows.empty() ? 0.0
-                             : 100.0 * s.person_tracked_s * o.control_rate_hz /
+                             : 100.0 * s.person_tracked_s * a.control_rate_hz /
                                    static_cast<double>(s.rows.size()));
   std::printf("goal changes      %d\n", s.goal_changes);
   for (const std::string& f : s.files) std::printf("wrote             %s\n", f.c_str());

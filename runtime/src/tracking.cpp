@@ -123,24 +123,18 @@ void TrackingPipeline::UpdateGoal(double t, TrackingTick* tick) {
 
 std::string TrackingOptions::validate() const {
   detail::OptionErrors errors;
-  errors.InRange("control_rate_hz", control_rate_hz, 5.0, 500.0, "[5, 500]");
-  errors.AtLeast("warmup_frames", warmup_frames, 1);
   if (start_yaw && !std::isfinite(*start_yaw))
     errors.stream() << "start_yaw must be finite; ";
-  errors.Nested("fusion", fusion.validate());
-  errors.Nested("base", base.validate());
+  errors.Nested("pipeline", pipeline.validate());
   return errors.str();
 }
 
 TrackingSummary RunTracking(const Recording& recording, const TrackingOptions& options) {
   if (const std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("TrackingOptions: " + e);
-  SimulationOptions o = options.base;
-  o.fusion = options.fusion;
-  o.control_rate_hz = options.control_rate_hz;
-  o.warmup_frames = options.warmup_frames;
   const size_t n_cam = recording.cameras.size();
-  TrackingPipeline pipeline(o, n_cam, options.start_yaw);
+  TrackingPipeline pipeline(options.pipeline, n_cam, options.start_yaw);
+  const int warmup_frames = options.pipeline.warmup_frames;
   const auto shared = std::make_shared<const Recording>(recording);
   std::vector<std::unique_ptr<RecordedDepthSensor>> sensors;
   for (const RecordedCamera& c : recording.cameras)
@@ -156,15 +150,14 @@ TrackingSummary RunTracking(const Recording& recording, const TrackingOptions& o
     for (const RecordedFrame& f : recording.frames) {
       const size_t k =
           static_cast<size_t>(recording.camera(f.camera) - recording.cameras.data());
-      if (seen[k]++ == options.warmup_frames) t_first = std::min(t_first, f.timestamp_s);
+      if (seen[k]++ == warmup_frames) t_first = std::min(t_first, f.timestamp_s);
       t_last = std::max(t_last, f.timestamp_s);
     }
   }
-  const double period = 1.0 / options.control_rate_hz;
+  const double period = 1.0 / options.pipeline.control_rate_hz;
   int64_t tick =
       std::isfinite(t_first) ? static_cast<int64_t>(std::floor(t_first / period)) : 0;
   const bool any_tick = std::isfinite(t_first);
-  std::vector<int64_t> frame_index(n_cam, 0);
   while (any_tick) {
     double t_cam = std::numeric_limits<double>::infinity();
     size_t cam = 0;
@@ -180,8 +173,9 @@ TrackingSummary RunTracking(const Recording& recording, const TrackingOptions& o
     if (t_cam < t_tick) {
       std::optional<DepthFrame> frame = sensors[cam]->Next();
       if (!frame) continue;
-      const std::vector<Detection> dets = pipeline.Detect(cam, *frame);
-      if (frame_index[cam]++ >= options.warmup_frames) pipeline.Queue(dets);
+      // The detectors give nothing while their first warmup_frames build the
+      // backgrounds.
+      pipeline.Queue(pipeline.Detect(cam, *frame));
       continue;
     }
     ++tick;

@@ -74,10 +74,13 @@ TEST_F(Plan, BadOptionsExitTwoAndWriteNothing) {
 // A background `vantage plan` of the seed lab with a long budget for the
 // continuous bound (so it is still running when signalled), stdout and stderr to
 // `out`, JSON-lines progress to `log`.
+std::string SeedLabScene() {
+  return std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
+}
+
 pid_t StartSeedLabPlan(const std::string& layout, const std::string& log,
                        const std::string& out) {
-  static const std::string scene =
-      std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
+  const std::string scene = SeedLabScene();
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -101,6 +104,13 @@ bool WaitForPhase(const std::string& log, const std::string& phase) {
   return false;
 }
 
+// Sends `signal` to `pid` and reaps it: its wait status, or -1 on failure.
+int SignalAndWait(pid_t pid, int signal) {
+  int status = 0;
+  if (kill(pid, signal) != 0 || waitpid(pid, &status, 0) != pid) return -1;
+  return status;
+}
+
 // SIGINT once a complete cover exists (the ILP phase follows greedy's cover): a
 // clean stop with that cover written.
 TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
@@ -108,9 +118,8 @@ TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
   const pid_t pid = StartSeedLabPlan(layout, dir_ / "plan.jsonl", out);
   ASSERT_GE(pid, 0);
   ASSERT_TRUE(WaitForPhase(dir_ / "plan.jsonl", "ilp")) << ReadFile(out);
-  ASSERT_EQ(kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const int status = SignalAndWait(pid, SIGINT);
+  ASSERT_NE(status, -1);
   ASSERT_TRUE(WIFEXITED(status)) << ReadFile(out);
   const std::string text = ReadFile(out);
   // Exit 0: the stopped run still has a complete layout.
@@ -135,13 +144,10 @@ TEST_F(Plan, KilledRunLeavesItsCheckpoint) {
   const pid_t pid = StartSeedLabPlan(layout, dir_ / "killed.jsonl", out);
   ASSERT_GE(pid, 0);
   ASSERT_TRUE(WaitForPhase(dir_ / "killed.jsonl", "bound")) << ReadFile(out);
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const int status = SignalAndWait(pid, SIGKILL);
+  ASSERT_NE(status, -1);
   ASSERT_TRUE(WIFSIGNALED(status));
-  const std::string scene =
-      std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
-  const CliResult check = RunVantage({"check", scene, layout, "--json"}, dir_);
+  const CliResult check = RunVantage({"check", SeedLabScene(), layout, "--json"}, dir_);
   ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_EQ(nlohmann::json::parse(check.out)["uncovered"], 0);
   EXPECT_EQ(nlohmann::json::parse(ReadFile(layout))["metadata"]["notes"],

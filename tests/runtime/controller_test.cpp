@@ -281,9 +281,9 @@ TEST(Controller, StepSettlesWithMeasurementDelayAndNoise) {
 
 // Eq. 9 turns a goal step into an exponential approach; PD on the error (the
 // paper's controller) tracks that moving goal with almost no lag of its own, so
-// the quadrotor's error integral is within 10 % of the filter's own (in the
-// closed-loop simulation the re-goal transients are the filter's time
-// constant, not the controller's).
+// the quadrotor's error integral is within 10 % of the filter's own at w per
+// 30 Hz step (with the simulator's default 100 Hz filter the goal outruns the
+// speed cap and the controller's lag matters; docs/runtime.md).
 // The derivative of the measurement instead lags by about kd / kp x speed.
 TEST(Controller, FilteredGoalStepAddsLittleLagToEquationNine) {
   auto integrals = [](bool derivative_on_measurement) {

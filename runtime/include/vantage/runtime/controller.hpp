@@ -15,10 +15,13 @@
 // 2.5 cm after 1.4 s; 90 deg in yaw, no overshoot, inside 4.5 deg after 1.3 s.
 // With two ticks of measurement delay and 1 cm noise the 1 m step still settles
 // in 2.2 s without overshoot. Faster xy gains (wn 3 rad/s) ring with that
-// delay, and buy nothing on the paper path: PD on the error tracks eq. 9's
-// exponentially moving goal with ~6 % more error integral than the filter's
-// own (controller_test FilteredGoalStepAddsLittleLagToEquationNine), so the
-// re-goal transients are set by eq. 9, not by these gains.
+// delay. PD on the error tracks eq. 9's exponentially moving goal with ~6 %
+// more error integral than the filter's own when w applies per 30 Hz step
+// (controller_test FilteredGoalStepAddsLittleLagToEquationNine); at the
+// simulator's default 100 Hz (0.5 s time constant) the goal moves faster than
+// the speed cap below, and the controller's lag is about half of each
+// re-goal's error (docs/runtime.md, "Where the quadrotor-vs-goal error comes
+// from").
 // Beyond the paper: the horizontal reference speed is capped (max_speed_mps)
 // and the tilt is clamped as a vector (direction kept).
 

@@ -92,7 +92,8 @@ class GoalLowPass {
   void Reset() { value_.reset(); }
 
   // The weight giving the same time constant at `to_hz` as `w` at `from_hz`:
-  // w^(from_hz / to_hz). The paper's w = 0.98 applies per goal update (~30 Hz).
+  // w^(from_hz / to_hz). The paper does not give the rate its w = 0.98 applies
+  // at (SimulationOptions::low_pass_reference_hz: 100 Hz by default).
   static double WeightForRate(double w, double from_hz, double to_hz);
 
  private:

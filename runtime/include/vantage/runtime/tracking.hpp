@@ -74,15 +74,15 @@ class TrackingPipeline {
 // ---- `vantage track`: replay of a depth recording -------------------------------------
 
 struct TrackingOptions {
-  FusionOptions fusion;            // mode default kalman
-  double control_rate_hz = 100.0;  // fusion + goal ticks; [5, 500]
-  int warmup_frames = 30;          // per camera: the first frames build the background
+  // The tracker's settings, as `vantage simulate` uses them: fusion (mode
+  // default kalman), control_rate_hz (fusion + goal ticks, [5, 500]),
+  // warmup_frames (per camera: the first frames build the background), goal,
+  // threshold, low-pass, detectors, hints. The closed-loop fields (duration,
+  // quadrotor, controller, safety) are not used.
+  SimulationOptions pipeline;
   // Facing hint of the first tick (rad; the simulator's known_start_facing);
   // empty = none (each camera assumes it sees the front).
   std::optional<double> start_yaw;
-  // Everything else (goal, threshold, low-pass, detectors, hints) as simulate's
-  // defaults; fusion, control_rate_hz and warmup_frames above override it.
-  SimulationOptions base;
   // Output folder for tracks.csv (written atomically, created if missing);
   // empty = write nothing.
   std::string output_dir;
