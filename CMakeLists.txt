@@ -33,5 +33,8 @@ if(VANTAGE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+if(VANTAGE_BUILD_BENCHMARKS)
+  add_subdirectory(tests/benchmarks)
+endif()
 
 include(VantageInstall)

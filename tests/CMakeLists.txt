@@ -20,6 +20,4 @@ add_subdirectory(planning)
 add_subdirectory(report)
 add_subdirectory(runtime)
 add_subdirectory(cli)
-if(VANTAGE_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
-endif()
+# tests/benchmarks is added by the top-level CMakeLists.txt (VANTAGE_BUILD_BENCHMARKS).
