@@ -8,7 +8,7 @@ namespace vantage::coverage {
 namespace {
 
 // The x86-64 baseline has no POPCNT instruction (std::popcount becomes a libgcc
-// call per word, ~10x slower), so the build stays portable and picks a version
+// call per word, much slower), so the build stays portable and picks a version
 // at run time: AVX-512 VPOPCNTDQ (8 words per instruction; GCC vectorises this
 // loop at -O3), else POPCNT, else the generic one.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)

@@ -508,8 +508,9 @@ std::mutex& CbcMutex() {
 
 // CBC's strong branching copies its LU factorisation for every probe; with
 // glibc's default trim threshold each copy returns its memory to the OS and
-// takes it back (sbrk), which made small ILPs 3-4x slower. Keeping up to 64 MB of
-// freed heap is harmless for this program.
+// takes it back (sbrk), which made small ILPs several times slower
+// (docs/performance.md). Keeping up to 64 MB of freed heap is harmless for this
+// program.
 void TuneAllocatorOnce() {
 #ifdef __GLIBC__
   static std::once_flag once;
@@ -974,8 +975,7 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
     // Lean branch and bound: on these set-cover ILPs (a few hundred rows, a few
     // thousand columns, integral unit objective) cut generators, heuristics and
     // strong branching cost more than they save (measured on the seed lab's
-    // row subsets: 0.75 s vs 2.3 s with CBC's defaults for 400 rows x 3057
-    // columns). The MIP start gives the cutoff.
+    // row subsets: docs/performance.md). The MIP start gives the cutoff.
     model.setNumberStrong(0);
     model.setNumberBeforeTrust(0);
     StopEventHandler handler(stop);

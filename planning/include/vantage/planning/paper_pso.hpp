@@ -63,10 +63,10 @@ struct FinalStepOptions {
 };
 
 struct PaperOptions {
-  // Settings tuned on the seed lab (docs/performance.md): a whole run, final step
-  // included, in 5-7 CPU-seconds, mostly 6 cameras (pyswarm's defaults are 100
+  // Settings tuned on the seed lab (docs/performance.md: a whole run's cost,
+  // final step included, and its camera counts); pyswarm's defaults are 100
   // particles and 100 iterations; the readjust step gains most from more
-  // generations).
+  // generations.
   int swarm_size = 100;            // particles of the add and readjust swarms
   int generations = 200;           // add step
   int readjust_generations = 600;  // readjust step

@@ -73,9 +73,9 @@ struct SetCoverOptions {
   // ("reduce and repair") and turns each ILP solution into a full cover.
   bool local_search = true;
   int64_t local_search_iterations = 20000;  // row-weighting moves per search
-  // Deterministic budget per search in 64-bit word operations (~1e8 per CPU
-  // second here): unlike a time limit it gives the same result on a loaded
-  // machine, so the same seed gives the same layout. 0 = unlimited.
+  // Deterministic budget per search in 64-bit word operations (their rate is in
+  // docs/performance.md): unlike a time limit it gives the same result on a
+  // loaded machine, so the same seed gives the same layout. 0 = unlimited.
   int64_t local_search_work = 60'000'000;
   double local_search_time_s = 30.0;  // per search; a safety cap only
   // Stop as soon as the lower bound reaches this value (0 = never): for callers

@@ -55,8 +55,9 @@ struct SetCoverPlanOptions {
   bool continuous_bound = true;
   // Cells of the continuous bound; steps of 0 take the grid's.
   StateCellOptions cells{0.0, 0.0, 0.0, false};
-  // The relaxed ILP's budget: on the seed lab the bound reaches 3 within a
-  // second; 3 s keeps a whole default plan under 10 s there.
+  // The relaxed ILP's budget (s): long enough for the seed lab's bound to
+  // settle, short enough for the whole default plan to meet its time target
+  // there (docs/performance.md).
   double bound_time_limit_s = 3.0;
   // Point mode: above this many candidates the continuous bound starts from
   // cells twice the grid's steps (its first round computes every cell's set).

@@ -123,7 +123,7 @@ class DepthRenderer {
 struct DepthCameraOptions {
   int camera_id = 0;
   geometry::Pose world_T_camera = geometry::Pose::Identity();
-  // Kinect v1: 57 x 43 deg, 640 x 480; 320 x 240 renders four times faster.
+  // Kinect v1: 57 x 43 deg, 640 x 480; 320 x 240 casts a quarter of the rays.
   geometry::PinholeIntrinsics intrinsics =
       geometry::PinholeIntrinsics::FromFov(0.9948377, 0.7504916, 640, 480);
   double min_depth_m = 0.45;

@@ -74,8 +74,8 @@ struct SimulationOptions {
   // The paper gives no stand time, and the paper path's quadrotor-vs-goal mean
   // depends on it: every re-goal costs ~1.2 s x the jump of error integral (eq.
   // 9's 0.5 s at 100 Hz plus the controller's lag), over 15 re-goals of 1.2-2.8
-  // m. Seed 1, kalman: 0.30 m at 10 s, 0.22 m at 15 s, 0.17 m at 20 s (the
-  // paper: 0.23 m). 20 s: the person waits for the craft to settle in front of
+  // m (docs/performance.md has the mean per stand time; the paper: 0.23 m).
+  // 20 s: the person waits for the craft to settle in front of
   // them (~3 s) and then holds still, so most of the run measures following
   // rather than re-goal transients, as the paper's SD (0.17 m) suggests its
   // run did.
