@@ -22,6 +22,7 @@ include(VantageDependencies)
 include(VantageModule)
 
 add_subdirectory(geometry)
+add_subdirectory(canvas)
 add_subdirectory(coverage)
 add_subdirectory(layout)
 add_subdirectory(planning)

@@ -9,4 +9,4 @@ vantage_module(report SOURCES
 )
 target_link_libraries(vantage_report
   PUBLIC vantage::layout vantage::coverage vantage::geometry
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+  PRIVATE vantage::canvas nlohmann_json::nlohmann_json PkgConfig::CAIRO)

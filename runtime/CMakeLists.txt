@@ -30,4 +30,5 @@ target_link_libraries(vantage_runtime PUBLIC vantage::layout vantage::coverage
 # Trajectory and time-series plots of a simulation (cairo): a target of their
 # own, so that the runtime itself links no drawing library.
 vantage_module(runtime_plots SOURCES src/plots.cpp)
-target_link_libraries(vantage_runtime_plots PUBLIC vantage::runtime PRIVATE PkgConfig::CAIRO)
+target_link_libraries(vantage_runtime_plots PUBLIC vantage::runtime
+                      PRIVATE vantage::canvas PkgConfig::CAIRO)

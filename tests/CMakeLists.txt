@@ -14,6 +14,7 @@ function(vantage_test name)
 endfunction()
 
 add_subdirectory(geometry)
+add_subdirectory(canvas)
 add_subdirectory(coverage)
 add_subdirectory(layout)
 add_subdirectory(planning)

@@ -1,18 +1,15 @@
 #include "vantage/report/coverage_map.hpp"
 
-#include <cairo-pdf.h>
-#include <cairo-svg.h>
-#include <cairo.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "vantage/canvas/canvas.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/layout/atomic_file.hpp"
 
@@ -68,34 +65,29 @@ struct Canvas {
   double plot_h() const { return (world.y1 - world.y0) * ppm; }
 };
 
-// A full circle as a path of its own: cairo_arc would otherwise join it to the
-// current point (show_text leaves one at the end of the text).
-void Circle(cairo_t* cr, double u, double v, double radius) {
-  cairo_new_sub_path(cr);
-  cairo_arc(cr, u, v, radius, 0.0, 2.0 * M_PI);
-}
+using canvas::Circle;
 
 void SetColour(cairo_t* cr, const Eigen::Vector3d& c, double alpha = 1.0) {
-  cairo_set_source_rgba(cr, c.x(), c.y(), c.z(), alpha);
+  canvas::SetColour(cr, {c.x(), c.y(), c.z()}, alpha);
+}
+
+// World xy (m) -> canvas.
+std::vector<Eigen::Vector2d> OnCanvas(const Canvas& cv,
+                                      const std::vector<Eigen::Vector2d>& xy) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(xy.size());
+  for (const Eigen::Vector2d& p : xy) out.emplace_back(cv.u(p.x()), cv.v(p.y()));
+  return out;
 }
 
 void Polygon(cairo_t* cr, const Canvas& cv, const std::vector<Eigen::Vector2d>& xy) {
-  for (size_t i = 0; i < xy.size(); ++i) {
-    if (i == 0)
-      cairo_move_to(cr, cv.u(xy[i].x()), cv.v(xy[i].y()));
-    else
-      cairo_line_to(cr, cv.u(xy[i].x()), cv.v(xy[i].y()));
-  }
-  cairo_close_path(cr);
+  canvas::Polyline(cr, OnCanvas(cv, xy), true);
 }
 
+// align_x: 0 left, 0.5 centre, 1 right; align_y: 0 baseline, 0.5 middle, 1 top.
 void Text(cairo_t* cr, double x, double y, const std::string& text, double align_x = 0.0,
           double align_y = 0.0) {
-  // align_x: 0 left, 0.5 centre, 1 right; align_y: 0 baseline, 0.5 middle, 1 top.
-  cairo_text_extents_t ext;
-  cairo_text_extents(cr, text.c_str(), &ext);
-  cairo_move_to(cr, x - align_x * ext.x_advance, y - align_y * ext.y_bearing);
-  cairo_show_text(cr, text.c_str());
+  canvas::ShowText(cr, x, y, text, align_x, align_y);
   cairo_new_path(cr);  // show_text leaves a current point: no later path may join it
 }
 
@@ -199,14 +191,13 @@ void DrawScene(cairo_t* cr, const Canvas& cv, const geometry::Scene& scene,
     Polygon(cr, cv, poly.xy);
     cairo_stroke(cr);
   }
-  const double dash[] = {5.0, 3.0};
-  cairo_set_dash(cr, dash, 2, 0.0);
+  canvas::SetDash(cr, 5.0, 3.0);
   cairo_set_line_width(cr, 1.0);
   for (const auto& box : scene.roi.exclusions) {
     Polygon(cr, cv, box.FloorCorners());
     cairo_stroke(cr);
   }
-  cairo_set_dash(cr, nullptr, 0, 0.0);
+  canvas::NoDash(cr);
   if (o.draw_rails) {
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
@@ -214,12 +205,9 @@ void DrawScene(cairo_t* cr, const Canvas& cv, const geometry::Scene& scene,
       const auto& vs = rail.vertices();
       cairo_set_source_rgba(cr, 0.35, 0.35, 0.35, 0.9);
       cairo_set_line_width(cr, 4.0);
-      for (size_t i = 0; i < vs.size(); ++i) {
-        if (i == 0)
-          cairo_move_to(cr, cv.u(vs[i].x()), cv.v(vs[i].y()));
-        else
-          cairo_line_to(cr, cv.u(vs[i].x()), cv.v(vs[i].y()));
-      }
+      std::vector<Eigen::Vector2d> xy;
+      for (const auto& v : vs) xy.emplace_back(v.x(), v.y());
+      canvas::Polyline(cr, OnCanvas(cv, xy), false);
       cairo_stroke(cr);
       // A tick at s = 0 shows where arc length starts.
       cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
@@ -276,8 +264,7 @@ void DrawCameras(cairo_t* cr, const Canvas& cv, const layout::Layout& layout) {
     cairo_set_line_width(cr, 1.5);
     cairo_stroke(cr);
     // The id behind the camera (usually outside the area), on a white box.
-    cairo_text_extents_t ext;
-    cairo_text_extents(cr, cam.id.c_str(), &ext);
+    const cairo_text_extents_t ext = canvas::TextExtents(cr, cam.id);
     const auto [cx, cy] = at(-0.9 * size_px - 0.35 * ext.x_advance, 0.0);
     const double bx = cx - ext.x_advance / 2.0, by = cy - ext.height / 2.0;
     cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.85);
@@ -314,7 +301,7 @@ void DrawAxes(cairo_t* cr, const Canvas& cv) {
   Text(cr, cv.u(cv.world.x1), bottom + 34.0, "x (m)", 1.0, 0.0);
   cairo_save(cr);
   cairo_translate(cr, 14.0, cv.v(cv.world.y1));
-  cairo_rotate(cr, -M_PI / 2.0);
+  cairo_rotate(cr, -std::numbers::pi / 2.0);
   Text(cr, 0.0, 0.0, "y (m)", 1.0, 0.5);
   cairo_restore(cr);
 }
@@ -387,12 +374,6 @@ void DrawLegend(cairo_t* cr, const Canvas& cv, const HeatMapOptions& o, int n_ma
   Text(cr, x + bar_m * cv.ppm / 2.0, y + 8.0, label, 0.5, 1.0);
 }
 
-cairo_status_t AppendBytes(void* closure, const unsigned char* data,
-                           unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
 Canvas MakeCanvas(const geometry::Scene& scene, const coverage::RoiSamples& roi,
                   const layout::Layout& layout, const HeatMapOptions& o) {
   Bounds b;
@@ -435,9 +416,7 @@ void Draw(cairo_t* cr, const Canvas& cv, const geometry::Scene& scene,
           const layout::Layout& layout, const HeatMapOptions& o, int n_max) {
   cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
   cairo_paint(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                         CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, kFontPx);
+  canvas::SelectFont(cr, "DejaVu Sans", kFontPx);
 
   cairo_save(cr);
   cairo_rectangle(cr, cv.u(cv.world.x0), cv.v(cv.world.y1), cv.plot_w(), cv.plot_h());
@@ -542,44 +521,12 @@ std::string RenderHeatMap(ImageFormat format, const geometry::Scene& scene,
                       cv.world.y1,
                       static_cast<int>(cv.width),
                       static_cast<int>(cv.height)};
-  std::string bytes;
-  cairo_surface_t* surface = nullptr;
-  switch (format) {
-    case ImageFormat::kPng:
-      surface = cairo_image_surface_create(
-          CAIRO_FORMAT_ARGB32, static_cast<int>(cv.width), static_cast<int>(cv.height));
-      break;
-    case ImageFormat::kSvg:
-      surface =
-          cairo_svg_surface_create_for_stream(AppendBytes, &bytes, cv.width, cv.height);
-      break;
-    case ImageFormat::kPdf:
-      surface =
-          cairo_pdf_surface_create_for_stream(AppendBytes, &bytes, cv.width, cv.height);
-      break;
-  }
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface_guard(
-      surface, cairo_surface_destroy);
-  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface),
-                                                        cairo_destroy);
-  Draw(cr.get(), cv, scene, roi, n, layout, options, n_max);
-  if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(std::string("RenderHeatMap: cairo: ") +
-                             cairo_status_to_string(cairo_status(cr.get())));
-  cr.reset();
-  if (format == ImageFormat::kPng) {
-    const cairo_status_t st =
-        cairo_surface_write_to_png_stream(surface, AppendBytes, &bytes);
-    if (st != CAIRO_STATUS_SUCCESS)
-      throw std::runtime_error(std::string("RenderHeatMap: PNG: ") +
-                               cairo_status_to_string(st));
-  } else {
-    cairo_surface_finish(surface);  // flushes the SVG/PDF stream into `bytes`
-  }
-  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(std::string("RenderHeatMap: cairo surface: ") +
-                             cairo_status_to_string(cairo_surface_status(surface)));
-  return bytes;
+  canvas::Format surface_format = canvas::Format::kPng;
+  if (format == ImageFormat::kSvg) surface_format = canvas::Format::kSvg;
+  if (format == ImageFormat::kPdf) surface_format = canvas::Format::kPdf;
+  canvas::Canvas map(surface_format, cv.width, cv.height);
+  Draw(map.cr(), cv, scene, roi, n, layout, options, n_max);
+  return map.Finish("RenderHeatMap");
 }
 
 void WriteHeatMap(const std::string& path, const geometry::Scene& scene,

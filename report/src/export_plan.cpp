@@ -6,7 +6,6 @@
 
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
-#include <cairo.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -20,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/canvas/canvas.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/atomic_file.hpp"
 #include "vantage/layout/layout_io.hpp"
@@ -30,6 +30,9 @@
 namespace vantage::report {
 namespace {
 
+using canvas::Rgb;
+using canvas::SetColour;
+using canvas::TextWidth;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 using geometry::RadToDeg;
@@ -37,10 +40,6 @@ using geometry::RadToDeg;
 constexpr double kPtPerMm = 72.0 / 25.4;
 constexpr double kMarginMm = 10.0;
 constexpr const char* kFont = "DejaVu Sans";
-
-struct Rgb {
-  double r, g, b;
-};
 
 // A qualitative palette (distinct when printed in colour, different greys in
 // black and white) for the cameras.
@@ -76,20 +75,8 @@ std::string Deg(double rad) { return Fmt("%.1f\u00b0", RadToDeg(rad)); }
 
 // ---------------------------------------------------------------- drawing helpers
 
-void SetColour(cairo_t* cr, Rgb c, double alpha = 1.0) {
-  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
-}
-
 void Font(cairo_t* cr, double size_pt, bool bold = false) {
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size_pt);
-}
-
-double TextWidth(cairo_t* cr, const std::string& s) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  return e.x_advance;
+  canvas::SelectFont(cr, kFont, size_pt, bold);
 }
 
 // `text` broken at spaces into lines no wider than `width` (pt) in the
@@ -117,28 +104,26 @@ std::vector<std::string> Wrap(cairo_t* cr, const std::string& text, double width
 
 enum class Align { kLeft, kCentre, kRight };
 
+double AlignX(Align align) {
+  return align == Align::kCentre ? 0.5 : align == Align::kRight ? 1.0 : 0.0;
+}
+
 // Text with its baseline at y (or centred vertically on y when `vcentre`).
 void Text(cairo_t* cr, double x, double y, const std::string& s,
           Align align = Align::kLeft, bool vcentre = false) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  double dx = 0.0;
-  if (align == Align::kCentre) dx = -0.5 * e.x_advance;
-  if (align == Align::kRight) dx = -e.x_advance;
-  const double dy = vcentre ? -(e.y_bearing + 0.5 * e.height) : 0.0;
-  cairo_move_to(cr, x + dx, y + dy);
-  cairo_show_text(cr, s.c_str());
+  if (vcentre) {
+    const cairo_text_extents_t e = canvas::TextExtents(cr, s);
+    y -= e.y_bearing + 0.5 * e.height;
+  }
+  canvas::ShowText(cr, x, y, s, AlignX(align));
 }
 
 // Text on a white box (for labels drawn over the colour map), centred
 // vertically on y.
 void BoxedText(cairo_t* cr, double x, double y, const std::string& s, Rgb ink,
                Align align = Align::kCentre) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  double left = x;
-  if (align == Align::kCentre) left = x - 0.5 * e.x_advance;
-  if (align == Align::kRight) left = x - e.x_advance;
+  const cairo_text_extents_t e = canvas::TextExtents(cr, s);
+  const double left = x - AlignX(align) * e.x_advance;
   const double pad = 1.2;
   cairo_rectangle(cr, left - pad, y - 0.5 * e.height - pad, e.x_advance + 2 * pad,
                   e.height + 2 * pad);
@@ -147,13 +132,6 @@ void BoxedText(cairo_t* cr, double x, double y, const std::string& s, Rgb ink,
   SetColour(cr, ink);
   cairo_move_to(cr, left, y - (e.y_bearing + 0.5 * e.height));
   cairo_show_text(cr, s.c_str());
-}
-
-void Polyline(cairo_t* cr, const std::vector<Vector2d>& pts, bool close) {
-  if (pts.empty()) return;
-  cairo_move_to(cr, pts[0].x(), pts[0].y());
-  for (size_t i = 1; i < pts.size(); ++i) cairo_line_to(cr, pts[i].x(), pts[i].y());
-  if (close) cairo_close_path(cr);
 }
 
 void Arrow(cairo_t* cr, Vector2d from, Vector2d to, double head_pt) {
@@ -171,11 +149,9 @@ void Arrow(cairo_t* cr, Vector2d from, Vector2d to, double head_pt) {
   cairo_fill(cr);
 }
 
-void Dash(cairo_t* cr, double on, double off) {
-  const double d[2] = {on, off};
-  cairo_set_dash(cr, d, 2, 0.0);
-}
-void NoDash(cairo_t* cr) { cairo_set_dash(cr, nullptr, 0, 0.0); }
+using canvas::NoDash;
+using canvas::Polyline;
+using canvas::SetDash;
 
 // ---------------------------------------------------------------- geometry
 
@@ -372,7 +348,7 @@ void DrawRoi(cairo_t* cr, const PlanData& d, const View& v) {
   const geometry::RoiSpec& roi = d.scene->roi;
   SetColour(cr, kRoiColour);
   cairo_set_line_width(cr, 1.1);
-  Dash(cr, 5.0, 2.5);
+  SetDash(cr, 5.0, 2.5);
   for (const auto& b : roi.boxes) {
     const Vector2d a = v.P(Vector2d(b.min.x(), b.min.y()));
     const Vector2d c = v.P(Vector2d(b.max.x(), b.max.y()));
@@ -386,7 +362,7 @@ void DrawRoi(cairo_t* cr, const PlanData& d, const View& v) {
     cairo_stroke(cr);
   }
   cairo_set_line_width(cr, 0.6);
-  Dash(cr, 1.5, 1.5);
+  SetDash(cr, 1.5, 1.5);
   for (const auto& e : roi.exclusions) {
     std::vector<Vector2d> pts;
     for (const auto& w : e.FloorCorners()) pts.push_back(v.P(w));
@@ -406,8 +382,7 @@ struct Box2 {
 
 // The box of text drawn by Text(..., Align::kCentre, vcentre = true) at q.
 Box2 CentredBox(cairo_t* cr, Vector2d q, const std::string& text) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
+  const cairo_text_extents_t e = canvas::TextExtents(cr, text);
   return {q.x() - 0.5 * e.x_advance - 1.0, q.y() - 0.5 * e.height - 1.0,
           q.x() + 0.5 * e.x_advance + 1.0, q.y() + 0.5 * e.height + 1.0};
 }
@@ -448,8 +423,7 @@ Vector2d PlaceLabel(Vector2d anchor, double hw, double hh, double preferred_angl
 // A label placed by PlaceLabel, on a white box, with a leader line when far.
 void PlacedLabel(cairo_t* cr, Vector2d anchor, const std::string& text, Rgb ink,
                  double preferred_angle, const Rect& area, std::vector<Box2>* taken) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
+  const cairo_text_extents_t e = canvas::TextExtents(cr, text);
   const Vector2d q = PlaceLabel(anchor, 0.5 * e.x_advance + 1.5, 0.5 * e.height + 1.5,
                                 preferred_angle, area, taken);
   if ((q - anchor).norm() > 7.0 * kPtPerMm + 0.5 * e.x_advance) {
@@ -517,8 +491,7 @@ std::vector<Box2> DrawRails(cairo_t* cr, const PlanData& d, const View& v, doubl
       name += std::to_string(i);
       if (i == 0 && d.scene->rails.size() > 1) name = rail.id() + " V0";
       if (end) name += Fmt(" (end %.2f)", length);
-      cairo_text_extents_t e;
-      cairo_text_extents(cr, name.c_str(), &e);
+      const cairo_text_extents_t e = canvas::TextExtents(cr, name);
       const Vector2d q =
           PlaceLabel(p + 2.0 * kPtPerMm * out, 0.5 * e.x_advance + 1.2,
                      0.5 * e.height + 1.2, std::atan2(out.y(), out.x()), v.area, &taken);
@@ -550,8 +523,8 @@ void DrawFootprints(cairo_t* cr, const PlanData& d, const View& v, size_t i,
     SetColour(cr, colour);
     cairo_set_line_width(cr, width);
     if (h == 0) NoDash(cr);
-    if (h == 1) Dash(cr, 4.0, 2.0);
-    if (h == 2) Dash(cr, 1.0, 1.5);
+    if (h == 1) SetDash(cr, 4.0, 2.0);
+    if (h == 2) SetDash(cr, 1.0, 1.5);
     Polyline(cr, pts, true);
     cairo_stroke(cr);
   }
@@ -722,7 +695,7 @@ double DrawPlan(cairo_t* cr, const PlanData& d, Rect area, const PlanStyle& styl
       const Vector2d b = v.P(wall ? *m.wall_target_world : *m.floor_target_world);
       SetColour(cr, kInk);
       cairo_set_line_width(cr, 0.7);
-      Dash(cr, 3.0, 1.5);
+      SetDash(cr, 3.0, 1.5);
       cairo_move_to(cr, a.x(), a.y());
       cairo_line_to(cr, b.x(), b.y());
       cairo_stroke(cr);
@@ -797,7 +770,7 @@ void DrawLegend(cairo_t* cr, const PlanData& d, Rect r, double denominator) {
     y += line;
     SetColour(cr, c);
     cairo_set_line_width(cr, width);
-    if (on > 0) Dash(cr, on, off);
+    if (on > 0) SetDash(cr, on, off);
     cairo_move_to(cr, r.x, y - 2.5);
     cairo_line_to(cr, r.x + 9.0 * kPtPerMm, y - 2.5);
     cairo_stroke(cr);
@@ -1028,7 +1001,7 @@ void DrawFovWedges(cairo_t* cr, const PlanData& d, size_t i, const SideView& v) 
   Polyline(cr, pts, true);
   SetColour(cr, {0.3, 0.3, 0.3});
   cairo_set_line_width(cr, 0.6);
-  Dash(cr, 3.0, 2.0);
+  SetDash(cr, 3.0, 2.0);
   cairo_stroke(cr);
   NoDash(cr);
   pts.clear();
@@ -1043,7 +1016,7 @@ void DrawFovWedges(cairo_t* cr, const PlanData& d, size_t i, const SideView& v) 
   const Vector2d lens = v.P(v.ToPlane(0, 0));
   SetColour(cr, CameraColour(i), 0.6);
   cairo_set_line_width(cr, 0.5);
-  Dash(cr, 1.0, 1.5);
+  SetDash(cr, 1.0, 1.5);
   for (const auto& q : {reduced[0], reduced[3]}) {
     cairo_move_to(cr, lens.x(), lens.y());
     const Vector2d pq = v.P(q);
@@ -1054,7 +1027,7 @@ void DrawFovWedges(cairo_t* cr, const PlanData& d, size_t i, const SideView& v) 
   // Optical axis.
   SetColour(cr, kInk);
   cairo_set_line_width(cr, 0.8);
-  Dash(cr, 6.0, 2.0);
+  SetDash(cr, 6.0, 2.0);
   const Vector2d axis_end = v.P(v.ToPlane(d.full.x_max, 0));
   cairo_move_to(cr, lens.x(), lens.y());
   cairo_line_to(cr, axis_end.x(), axis_end.y());
@@ -1125,7 +1098,7 @@ void DrawPitchArc(cairo_t* cr, const SideView& v, Vector2d lens) {
   const double arc_r = 0.55 * v.s;
   SetColour(cr, kInk);
   cairo_set_line_width(cr, 0.6);
-  Dash(cr, 2.0, 1.5);
+  SetDash(cr, 2.0, 1.5);
   cairo_move_to(cr, lens.x(), lens.y());
   cairo_line_to(cr, lens.x() + arc_r * 1.25, lens.y());
   cairo_stroke(cr);
@@ -1383,27 +1356,6 @@ void DrawCameraSheet(cairo_t* cr, const PlanData& d, size_t i, int page_no, int 
   DrawPlan(cr, d, plan, style);
 }
 
-// ---------------------------------------------------------------- surfaces
-
-cairo_status_t AppendBytes(void* closure, const unsigned char* data,
-                           unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-void Finish(cairo_t* cr, cairo_surface_t* surface, const char* what) {
-  const cairo_status_t draw_status = cairo_status(cr);
-  cairo_destroy(cr);
-  cairo_surface_finish(surface);
-  const cairo_status_t status = cairo_surface_status(surface);
-  cairo_surface_destroy(surface);
-  if (draw_status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(std::string(what) + ": " +
-                             cairo_status_to_string(draw_status));
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(status));
-}
-
 }  // namespace
 
 std::string ExportOptions::validate() const {
@@ -1481,16 +1433,12 @@ std::string RenderPlanSvg(const geometry::Scene& scene, const layout::Layout& la
                           const PlanCoverage& coverage, const ExportOptions& options) {
   const PlanData d = Prepare(scene, layout, coverage, options);
   const Page page = PlanPageSize(options.paper);
-  std::string bytes;
-  cairo_surface_t* surface =
-      cairo_svg_surface_create_for_stream(AppendBytes, &bytes, page.w_pt, page.h_pt);
-  cairo_svg_surface_restrict_to_version(surface, CAIRO_SVG_VERSION_1_1);
+  canvas::Canvas svg(canvas::Format::kSvg, page.w_pt, page.h_pt);
+  cairo_svg_surface_restrict_to_version(svg.surface(), CAIRO_SVG_VERSION_1_1);
   // Width and height in pt, so the file prints at its physical size.
-  cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PT);
-  cairo_t* cr = cairo_create(surface);
-  DrawPlanPage(cr, d, page);
-  Finish(cr, surface, "SVG plan");
-  return bytes;
+  cairo_svg_surface_set_document_unit(svg.surface(), CAIRO_SVG_UNIT_PT);
+  DrawPlanPage(svg.cr(), d, page);
+  return svg.Finish("SVG plan");
 }
 
 std::string RenderInstallerPdf(const geometry::Scene& scene, const layout::Layout& layout,
@@ -1498,23 +1446,21 @@ std::string RenderInstallerPdf(const geometry::Scene& scene, const layout::Layou
                                const ExportOptions& options) {
   const PlanData d = Prepare(scene, layout, coverage, options);
   const Page page = PlanPageSize(options.paper);
-  std::string bytes;
-  cairo_surface_t* surface =
-      cairo_pdf_surface_create_for_stream(AppendBytes, &bytes, page.w_pt, page.h_pt);
-  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE,
+  canvas::Canvas pdf(canvas::Format::kPdf, page.w_pt, page.h_pt);
+  cairo_pdf_surface_set_metadata(pdf.surface(), CAIRO_PDF_METADATA_TITLE,
                                  (d.title + " - installer pack").c_str());
-  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "vantage export");
-  cairo_t* cr = cairo_create(surface);
+  cairo_pdf_surface_set_metadata(pdf.surface(), CAIRO_PDF_METADATA_CREATOR,
+                                 "vantage export");
+  cairo_t* cr = pdf.cr();
   DrawPlanPage(cr, d, page);
   cairo_show_page(cr);
   const int pages = static_cast<int>(d.mounts.size()) + 1;
   for (size_t i = 0; i < d.mounts.size(); ++i) {
-    cairo_pdf_surface_set_size(surface, kSheetPage.w_pt, kSheetPage.h_pt);
+    cairo_pdf_surface_set_size(pdf.surface(), kSheetPage.w_pt, kSheetPage.h_pt);
     DrawCameraSheet(cr, d, i, static_cast<int>(i) + 2, pages);
     cairo_show_page(cr);
   }
-  Finish(cr, surface, "PDF installer pack");
-  return bytes;
+  return pdf.Finish("PDF installer pack");
 }
 
 void ExportLayout(const geometry::Scene& scene, const layout::Layout& layout,

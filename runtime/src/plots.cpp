@@ -3,9 +3,6 @@
 
 #include "vantage/runtime/plots.hpp"
 
-#include <cairo-svg.h>
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,17 +12,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "vantage/canvas/canvas.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/atomic_file.hpp"
 
 namespace vantage::runtime {
 namespace {
 
+using canvas::Rgb;
 using geometry::kPi;
 
-struct Rgb {
-  double r, g, b;
-};
 constexpr Rgb kPersonTruth{0.12, 0.35, 0.85};
 constexpr Rgb kPersonFused{0.85, 0.15, 0.15};
 constexpr Rgb kQuadTruth{0.10, 0.60, 0.20};
@@ -33,35 +29,26 @@ constexpr Rgb kQuadFused{0.95, 0.50, 0.05};
 constexpr Rgb kGoal{0.0, 0.0, 0.0};
 constexpr Rgb kGrey{0.55, 0.55, 0.55};
 
-void Colour(cairo_t* cr, const Rgb& c, double a = 1.0) {
-  cairo_set_source_rgba(cr, c.r, c.g, c.b, a);
-}
-
 enum class Dash { kSolid, kDashed, kDotted };
 
 void SetDash(cairo_t* cr, Dash d) {
-  static const double dashed[] = {6.0, 4.0};
-  static const double dotted[] = {1.5, 3.0};
   if (d == Dash::kDashed)
-    cairo_set_dash(cr, dashed, 2, 0.0);
+    canvas::SetDash(cr, 6.0, 4.0);
   else if (d == Dash::kDotted)
-    cairo_set_dash(cr, dotted, 2, 0.0);
+    canvas::SetDash(cr, 1.5, 3.0);
   else
-    cairo_set_dash(cr, nullptr, 0, 0.0);
+    canvas::NoDash(cr);
 }
 
 void Text(cairo_t* cr, double x, double y, const std::string& s, double align_x = 0.0,
           double size = 12.0) {
   cairo_set_font_size(cr, size);
-  cairo_text_extents_t ext;
-  cairo_text_extents(cr, s.c_str(), &ext);
-  cairo_move_to(cr, x - align_x * ext.x_advance, y);
-  cairo_show_text(cr, s.c_str());
+  canvas::ShowText(cr, x, y, s, align_x);
 }
 
 void LegendEntry(cairo_t* cr, double x, double y, const Rgb& c, Dash d,
                  const std::string& label) {
-  Colour(cr, c);
+  canvas::SetColour(cr, c);
   SetDash(cr, d);
   cairo_set_line_width(cr, 2.0);
   cairo_move_to(cr, x, y - 4);
@@ -72,11 +59,6 @@ void LegendEntry(cairo_t* cr, double x, double y, const Rgb& c, Dash d,
   Text(cr, x + 30, y, label);
 }
 
-cairo_status_t AppendBytes(void* closure, const unsigned char* data, unsigned int n) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), n);
-  return CAIRO_STATUS_SUCCESS;
-}
-
 // Renders `draw(cr)` on a width x height canvas in memory and writes it to
 // `path` (.svg or .png) with layout::WriteFileAtomically.
 void Render(const std::string& path, int width, int height,
@@ -84,28 +66,15 @@ void Render(const std::string& path, int width, int height,
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext != ".svg" && ext != ".png")
     throw std::invalid_argument(path + ": unsupported plot type (expected .svg or .png)");
-  std::string bytes;
-  cairo_surface_t* surface =
-      ext == ".svg"
-          ? cairo_svg_surface_create_for_stream(AppendBytes, &bytes, width, height)
-          : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
-  cairo_t* cr = cairo_create(surface);
+  canvas::Canvas page(ext == ".svg" ? canvas::Format::kSvg : canvas::Format::kPng, width,
+                      height);
+  cairo_t* cr = page.cr();
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
                          CAIRO_FONT_WEIGHT_NORMAL);
   draw(cr);
-  cairo_destroy(cr);
-  cairo_status_t status = CAIRO_STATUS_SUCCESS;
-  if (ext == ".png")
-    status = cairo_surface_write_to_png_stream(surface, AppendBytes, &bytes);
-  cairo_surface_finish(surface);
-  if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface);
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cannot draw " + path + ": " +
-                             cairo_status_to_string(status));
-  layout::WriteFileAtomically(path, bytes);
+  layout::WriteFileAtomically(path, page.Finish("cannot draw " + path));
 }
 
 // ---- top view -------------------------------------------------------------------------
@@ -119,7 +88,7 @@ struct TopCanvas {
 void Path(cairo_t* cr, const TopCanvas& cv, std::span<const LogRow> rows,
           const std::function<std::optional<Eigen::Vector3d>(const LogRow&)>& get,
           const Rgb& c, Dash d, double width) {
-  Colour(cr, c, 0.9);
+  canvas::SetColour(cr, c, 0.9);
   SetDash(cr, d);
   cairo_set_line_width(cr, width);
   bool open = false;
@@ -153,7 +122,7 @@ using Getter = std::function<std::optional<double>(const LogRow&)>;
 
 void Series(cairo_t* cr, const Panel& p, std::span<const LogRow> rows, const Getter& get,
             const Rgb& c, Dash d, bool angle, double width = 1.5) {
-  Colour(cr, c, 0.9);
+  canvas::SetColour(cr, c, 0.9);
   SetDash(cr, d);
   cairo_set_line_width(cr, width);
   bool open = false;
@@ -278,15 +247,13 @@ void WriteTrajectoryPlot(const std::string& path, const PlotContext& ctx,
                     (ctx.area_max.x() - ctx.area_min.x()) * scale,
                     (ctx.area_max.y() - ctx.area_min.y()) * scale);
     cairo_stroke(cr);
-    Colour(cr, kGrey, 0.6);
+    canvas::SetColour(cr, kGrey, 0.6);
     cairo_set_line_width(cr, 5.0);
     for (const auto& rail : ctx.rails) {
-      for (size_t i = 0; i < rail.size(); ++i) {
-        if (i == 0)
-          cairo_move_to(cr, cv.u(rail[i].x()), cv.v(rail[i].y()));
-        else
-          cairo_line_to(cr, cv.u(rail[i].x()), cv.v(rail[i].y()));
-      }
+      std::vector<Eigen::Vector2d> on_canvas;
+      for (const Eigen::Vector2d& p : rail)
+        on_canvas.emplace_back(cv.u(p.x()), cv.v(p.y()));
+      canvas::Polyline(cr, on_canvas, false);
       cairo_stroke(cr);
     }
     // Cameras: a short FOV wedge.
@@ -301,7 +268,7 @@ void WriteTrajectoryPlot(const std::string& path, const PlotContext& ctx,
       cairo_close_path(cr);
       cairo_fill(cr);
       cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-      cairo_arc(cr, cv.u(o.x()), cv.v(o.y()), 4.0, 0, 2 * kPi);
+      canvas::Circle(cr, cv.u(o.x()), cv.v(o.y()), 4.0);
       cairo_fill(cr);
       Text(cr, cv.u(o.x()) + 6, cv.v(o.y()) - 6, c.id, 0.0, 10.0);
     }
@@ -345,14 +312,14 @@ void WriteTrajectoryPlot(const std::string& path, const PlotContext& ctx,
       cairo_move_to(cr, cv.u(g.x()), cv.v(g.y()));
       cairo_line_to(cr, cv.u(g.x() + 0.2 * std::cos(a)), cv.v(g.y() + 0.2 * std::sin(a)));
       cairo_stroke(cr);
-      cairo_arc(cr, cv.u(g.x()), cv.v(g.y()), 2.5, 0, 2 * kPi);
+      canvas::Circle(cr, cv.u(g.x()), cv.v(g.y()), 2.5);
       cairo_fill(cr);
     }
     // Start markers.
     if (!rows.empty()) {
       for (const auto& [p, c] : {std::pair{rows.front().person_head_truth, kPersonTruth},
                                  std::pair{rows.front().quad_truth, kQuadTruth}}) {
-        Colour(cr, c);
+        canvas::SetColour(cr, c);
         cairo_rectangle(cr, cv.u(p.x()) - 4, cv.v(p.y()) - 4, 8, 8);
         cairo_fill(cr);
       }
