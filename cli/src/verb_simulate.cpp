@@ -33,17 +33,18 @@ struct SimulateArgs {
   std::string layout_path;
   std::string path_file;
   std::string output = "simulation";
-  std::string fusion = "kalman";
-  std::string resolution = "320x240";
+  // Defaults are SimulationOptions' own (the help text prints them).
+  std::string fusion = std::string(runtime::ToString(kDefaults.tracker.fusion.mode));
+  std::string resolution = std::to_string(kDefaults.image_width) + "x" +
+                           std::to_string(kDefaults.image_height);
   std::string calibration_error;  // "DEG,M"; empty = perfect calibration
   std::string record;             // depth recording folder; empty = none
-  // Defaults are SimulationOptions' own (the help text prints them).
   double duration_s = kDefaults.duration_s;
   uint64_t seed = kDefaults.seed;
   double camera_rate_hz = kDefaults.camera_rate_hz;
-  double control_rate_hz = kDefaults.control_rate_hz;
+  double control_rate_hz = kDefaults.tracker.control_rate_hz;
   double stand_s = kDefaults.stand_s;
-  double goal_filter_hz = kDefaults.low_pass_reference_hz;
+  double goal_filter_hz = kDefaults.tracker.low_pass_reference_hz;
   double max_speed_mps = kDefaults.controller.max_speed_mps;
   bool no_noise = false;
   bool no_plots = false;
@@ -77,7 +78,7 @@ void ParseCalibrationError(const std::string& text, double* angle_rad, double* s
 
 int RunSimulate(const SimulateArgs& a) {
   runtime::SimulationOptions o;
-  o.fusion.mode = FusionModeArgument("simulate", a.fusion);
+  o.tracker.fusion.mode = FusionModeArgument("simulate", a.fusion);
   ParseResolution(a.resolution, &o.image_width, &o.image_height);
   if (!a.calibration_error.empty())
     ParseCalibrationError(a.calibration_error, &o.calibration_angle_rad,
@@ -85,9 +86,9 @@ int RunSimulate(const SimulateArgs& a) {
   o.duration_s = a.duration_s;
   o.seed = a.seed;
   o.camera_rate_hz = a.camera_rate_hz;
-  o.control_rate_hz = a.control_rate_hz;
+  o.tracker.control_rate_hz = a.control_rate_hz;
   o.stand_s = a.stand_s;
-  o.low_pass_reference_hz = a.goal_filter_hz;
+  o.tracker.low_pass_reference_hz = a.goal_filter_hz;
   o.controller.max_speed_mps = a.max_speed_mps;
   o.path_file = a.path_file;
   o.noise = !a.no_noise;
@@ -173,11 +174,12 @@ Verb AddSimulateVerb(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", a->seed, "seed of camera phases, depth noise, IMU drift")
       ->capture_default_str();
-  cmd->add_option("--fusion", a->fusion, "paper or kalman (default kalman)");
+  cmd->add_option("--fusion", a->fusion, "paper or kalman")->capture_default_str();
   cmd->add_option(
       "-o,--output", a->output,
       "output folder for metrics.json, log.csv, plots (default ./simulation)");
-  cmd->add_option("--resolution", a->resolution, "rendered depth image size (320x240)");
+  cmd->add_option("--resolution", a->resolution, "rendered depth image size")
+      ->capture_default_str();
   cmd->add_option("--camera-rate", a->camera_rate_hz, "camera frame rate, Hz")
       ->capture_default_str();
   cmd->add_option("--control-rate", a->control_rate_hz,

@@ -25,18 +25,19 @@ struct TrackArgs {
   std::string layout_path;
   std::string recording;
   std::string output = "tracking";
-  std::string fusion = "kalman";
   // Defaults are the tracker's own (the help text prints them).
-  double control_rate_hz = runtime::SimulationOptions{}.control_rate_hz;
-  int warmup_frames = runtime::SimulationOptions{}.warmup_frames;
+  std::string fusion =
+      std::string(runtime::ToString(runtime::TrackerOptions{}.fusion.mode));
+  double control_rate_hz = runtime::TrackerOptions{}.control_rate_hz;
+  int warmup_frames = runtime::TrackerOptions{}.warmup_frames;
   std::optional<double> start_yaw_deg;
 };
 
 int RunTrack(const TrackArgs& a) {
   runtime::TrackingOptions o;
-  o.pipeline.fusion.mode = FusionModeArgument("track", a.fusion);
-  o.pipeline.control_rate_hz = a.control_rate_hz;
-  o.pipeline.warmup_frames = a.warmup_frames;
+  o.tracker.fusion.mode = FusionModeArgument("track", a.fusion);
+  o.tracker.control_rate_hz = a.control_rate_hz;
+  o.tracker.warmup_frames = a.warmup_frames;
   if (a.start_yaw_deg) o.start_yaw = geometry::DegToRad(*a.start_yaw_deg);
   o.output_dir = a.output;
   if (const std::string e = o.validate(); !e.empty())
@@ -92,11 +93,11 @@ Verb AddTrackVerb(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", a->output,
                   "output folder for tracks.csv (default ./tracking)");
-  cmd->add_option("--fusion", a->fusion, "paper or kalman (default kalman)");
+  cmd->add_option("--fusion", a->fusion, "paper or kalman")->capture_default_str();
   cmd->add_option("--control-rate", a->control_rate_hz, "fusion/goal rate, Hz")
       ->capture_default_str();
   cmd->add_option("--warmup-frames", a->warmup_frames,
-                  "frames per camera that build the background (simulate: 30)")
+                  "frames per camera that build the background (as in simulate)")
       ->capture_default_str();
   cmd->add_option("--start-yaw", a->start_yaw_deg,
                   "the person's facing at the start, deg (the simulator's known start "

@@ -456,7 +456,7 @@ void WriteSimulationPlots(const geometry::Scene& scene, const layout::Layout& la
   const PlotContext ctx =
       MakePlotContext(scene, layout,
                       (scene.name.empty() ? std::string("simulation") : scene.name) +
-                          " - " + std::string(ToString(options.fusion.mode)) +
+                          " - " + std::string(ToString(options.tracker.fusion.mode)) +
                           " fusion, seed " + std::to_string(options.seed));
   const std::filesystem::path dir(options.output_dir);
   for (const char* ext : {".svg", ".png"}) {

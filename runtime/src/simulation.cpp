@@ -126,15 +126,11 @@ std::string SimulationOptions::validate() const {
   if (image_width < 16 || image_height < 12 || image_width > 4096 || image_height > 4096)
     err << "image size must be within 16x12..4096x4096 (got " << image_width << "x"
         << image_height << "); ";
-  errors.InRange("control_rate_hz", control_rate_hz, 5.0, 500.0, "[5, 500]");
   errors.InRange("physics_rate_hz", physics_rate_hz, 500.0, 20000.0, "[500, 20000]");
-  errors.AtLeast("warmup_frames", warmup_frames, 1);
   errors.Above("stand_s", stand_s, 0.0);
   if (!(imu_yaw_drift_rate >= 0.0) || !(imu_yaw_random_walk >= 0.0))
     err << "IMU drift parameters must be >= 0; ";
   errors.AtLeast("startup_grace_s", startup_grace_s, 0.0);
-  errors.InRange("low_pass_reference_hz", low_pass_reference_hz, 0.0, 1000.0,
-                 "(0, 1000]");
   errors.InRange("calibration_angle_rad", calibration_angle_rad, 0.0, 0.5, "[0, 0.5]");
   errors.InRange("calibration_translation_m", calibration_translation_m, 0.0, 1.0,
                  "[0, 1]");
@@ -143,10 +139,7 @@ std::string SimulationOptions::validate() const {
       err << "camera_outages: need camera >= 0 and from_s < to_s (got camera " << c.camera
           << ", " << c.from_s << " to " << c.to_s << " s); ";
   errors.Above("detection_match_m", detection_match_m, 0.0);
-  errors.Nested("fusion", fusion.validate());
-  errors.Nested("goal", goal.validate());
-  errors.Nested("threshold", threshold.validate());
-  errors.Nested("low_pass", low_pass.validate());
+  errors.Nested("tracker", tracker.validate());
   errors.Nested("controller", controller.validate());
   errors.Nested("safety", safety.validate());
   errors.Nested("metrics", metrics.validate());
@@ -259,7 +252,7 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
     co.max_depth_m = scene.camera.max_depth_m;
     co.rate_hz = options.camera_rate_hz;
     // Exactly warmup_frames frames before t = 0, the next in [0, period).
-    co.phase_s = (phase01(rng) - options.warmup_frames) * period;
+    co.phase_s = (phase01(rng) - options.tracker.warmup_frames) * period;
     co.end_time_s = duration;
     co.noise.enabled = options.noise;
     co.noise.seed = detail::MixKey(options.seed, 0x100 + i);
@@ -283,7 +276,7 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
 
   // ---- tracker, goal chain, safety, control ------------------------------------------
   TrackingPipeline tracker(
-      options, n_cam,
+      options.tracker, n_cam,
       options.known_start_facing ? std::optional<double>(spec.start_yaw) : std::nullopt);
   // The geofence is the simulated room (enclosure walls, floor, ceiling); the
   // safety margin keeps the goal 0.3 m off them. The ROI is not a fence: the
@@ -306,13 +299,14 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   // ---- loop -------------------------------------------------------------------------
   std::vector<double> last_person_match(n_cam, -1e300), last_quad_match(n_cam, -1e300);
   bool safety_started = false;
-  const double control_period = 1.0 / options.control_rate_hz;
+  const double control_period = 1.0 / options.tracker.control_rate_hz;
   int64_t tick = 0;
   double next_progress = 0.0;
   Clock::duration render_t{}, detect_t{}, fuse_t{}, control_t{}, physics_t{};
   auto wall_loop_start = Clock::now();
   bool loop_clock_started = false;
-  summary.log.reserve(static_cast<size_t>(duration * options.control_rate_hz) + 2);
+  summary.log.reserve(static_cast<size_t>(duration * options.tracker.control_rate_hz) +
+                      2);
 
   auto advance_model = [&](double t) {
     if (t <= model.state().time_s) return;
@@ -491,22 +485,23 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   // One frame per camera per camera period, ticks per camera period.
   tm.pipeline_ms_per_period = tm.detect_ms_per_frame * static_cast<double>(n_cam) +
                               (tm.fuse_ms_per_tick + tm.control_ms_per_tick) *
-                                  options.control_rate_hz / options.camera_rate_hz;
+                                  options.tracker.control_rate_hz /
+                                  options.camera_rate_hz;
 
   // ---- outputs -----------------------------------------------------------------------
   if (!options.output_dir.empty()) {
     layout::CreateFolder(options.output_dir);
     const nlohmann::json run = {
         {"seed", options.seed},
-        {"fusion", std::string(ToString(options.fusion.mode))},
+        {"fusion", std::string(ToString(options.tracker.fusion.mode))},
         {"cameras", n_cam},
         {"camera_rate_hz", options.camera_rate_hz},
         {"resolution", {options.image_width, options.image_height}},
-        {"control_rate_hz", options.control_rate_hz},
+        {"control_rate_hz", options.tracker.control_rate_hz},
         {"noise", options.noise},
         {"calibration_error_deg", geometry::RadToDeg(options.calibration_angle_rad)},
         {"calibration_error_m", options.calibration_translation_m},
-        {"goal_filter_hz", options.low_pass_reference_hz},
+        {"goal_filter_hz", options.tracker.low_pass_reference_hz},
         {"max_speed_mps", options.controller.max_speed_mps},
         {"stand_s", options.stand_s},
         {"stopped", summary.stopped},

@@ -13,8 +13,6 @@
 namespace vantage::runtime {
 namespace {
 
-constexpr double kWalkWindowS = 0.5;
-
 // The track the loop follows: keep the previous id while it lives, else the
 // most recently updated confirmed one (ties: lowest id).
 std::optional<Track> SelectTrack(const std::vector<Track>& tracks, ObjectKind kind,
@@ -31,7 +29,7 @@ std::optional<Track> SelectTrack(const std::vector<Track>& tracks, ObjectKind ki
   return *best;
 }
 
-GoalLowPassOptions LowPassAtControlRate(const SimulationOptions& o) {
+GoalLowPassOptions LowPassAtControlRate(const TrackerOptions& o) {
   GoalLowPassOptions lp = o.low_pass;
   lp.weight =
       GoalLowPass::WeightForRate(lp.weight, o.low_pass_reference_hz, o.control_rate_hz);
@@ -42,20 +40,54 @@ bool SameGoal(const FlatPose& a, const FlatPose& b) {
   return a.position_world == b.position_world && a.yaw == b.yaw;
 }
 
+// The detectors' options with the tracker's warm-up.
+PersonDetectorOptions PersonDetectorFor(const TrackerOptions& o) {
+  PersonDetectorOptions pd = o.person_detector;
+  pd.warmup_frames = o.warmup_frames;
+  return pd;
+}
+QuadrotorDetectorOptions QuadrotorDetectorFor(const TrackerOptions& o) {
+  QuadrotorDetectorOptions qd = o.quadrotor_detector;
+  qd.warmup_frames = o.warmup_frames;
+  return qd;
+}
+
+const TrackerOptions& Validated(const TrackerOptions& o) {
+  if (const std::string e = o.validate(); !e.empty())
+    throw std::invalid_argument("TrackerOptions: " + e);
+  return o;
+}
+
 }  // namespace
 
-TrackingPipeline::TrackingPipeline(const SimulationOptions& options, size_t num_cameras,
+std::string TrackerOptions::validate() const {
+  detail::OptionErrors errors;
+  errors.Nested("fusion", fusion.validate());
+  errors.InRange("control_rate_hz", control_rate_hz, 5.0, 500.0, "[5, 500]");
+  errors.AtLeast("warmup_frames", warmup_frames, 1);
+  errors.Nested("person_detector", PersonDetectorFor(*this).validate());
+  errors.Nested("quadrotor_detector", QuadrotorDetectorFor(*this).validate());
+  errors.Nested("goal", goal.validate());
+  errors.Nested("threshold", threshold.validate());
+  errors.Nested("low_pass", low_pass.validate());
+  errors.InRange("low_pass_reference_hz", low_pass_reference_hz, 0.0, 1000.0,
+                 "(0, 1000]");
+  errors.NonNegative("walking_hint_speed_mps", walking_hint_speed_mps);
+  errors.Positive("walking_window_s", walking_window_s);
+  return errors.str();
+}
+
+TrackingPipeline::TrackingPipeline(const TrackerOptions& options, size_t num_cameras,
                                    std::optional<double> start_yaw)
-    : fuser_(MakeFuser(options.fusion)),
+    : fuser_(MakeFuser(Validated(options).fusion)),
       planner_(options.goal),
       threshold_(options.threshold),
       low_pass_(LowPassAtControlRate(options)),
       walking_hint_speed_mps_(options.walking_hint_speed_mps),
+      walking_window_s_(options.walking_window_s),
       start_yaw_(start_yaw) {
-  PersonDetectorOptions pd = options.person_detector;
-  pd.warmup_frames = options.warmup_frames;
-  QuadrotorDetectorOptions qd = options.quadrotor_detector;
-  qd.warmup_frames = options.warmup_frames;
+  const PersonDetectorOptions pd = PersonDetectorFor(options);
+  const QuadrotorDetectorOptions qd = QuadrotorDetectorFor(options);
   for (size_t i = 0; i < num_cameras; ++i) {
     person_detectors_.push_back(std::make_unique<PersonDetector>(pd));
     quad_detectors_.push_back(std::make_unique<QuadrotorDetector>(qd));
@@ -89,18 +121,19 @@ void TrackingPipeline::Fuse(double t, TrackingTick* tick) {
 }
 
 void TrackingPipeline::UpdateGoal(double t, TrackingTick* tick) {
-  // Sign priors for the person detectors (see SimulationOptions).
+  // Sign priors for the person detectors (see TrackerOptions).
   if (first_tick_ && start_yaw_)
     for (auto& d : person_detectors_) d->SetYawHint(*start_yaw_, t);
   first_tick_ = false;
   const std::optional<Track>& person = tick->person;
   if (person) {
     person_history_.push_back({t, person->position_world});
-    while (person_history_.size() > 2 && t - person_history_[1].first >= kWalkWindowS)
+    while (person_history_.size() > 2 &&
+           t - person_history_[1].first >= walking_window_s_)
       person_history_.pop_front();
     std::optional<double> hint = person->yaw;
     const auto& [t_old, p_old] = person_history_.front();
-    if (t - t_old >= 0.5 * kWalkWindowS) {
+    if (t - t_old >= 0.5 * walking_window_s_) {
       const Eigen::Vector2d v = (person->position_world - p_old).head<2>() / (t - t_old);
       if (v.norm() > walking_hint_speed_mps_) hint = std::atan2(v.y(), v.x());
     }
@@ -126,7 +159,7 @@ std::string TrackingOptions::validate() const {
   detail::OptionErrors errors;
   if (start_yaw && !std::isfinite(*start_yaw))
     errors.stream() << "start_yaw must be finite; ";
-  errors.Nested("pipeline", pipeline.validate());
+  errors.Nested("tracker", tracker.validate());
   return errors.str();
 }
 
@@ -134,8 +167,8 @@ TrackingSummary RunTracking(const Recording& recording, const TrackingOptions& o
   if (const std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("TrackingOptions: " + e);
   const size_t n_cam = recording.cameras.size();
-  TrackingPipeline pipeline(options.pipeline, n_cam, options.start_yaw);
-  const int warmup_frames = options.pipeline.warmup_frames;
+  TrackingPipeline pipeline(options.tracker, n_cam, options.start_yaw);
+  const int warmup_frames = options.tracker.warmup_frames;
   const auto shared = std::make_shared<const Recording>(recording);
   std::vector<std::unique_ptr<RecordedDepthSensor>> sensors;
   for (const RecordedCamera& c : recording.cameras)
@@ -155,7 +188,7 @@ TrackingSummary RunTracking(const Recording& recording, const TrackingOptions& o
       t_last = std::max(t_last, f.timestamp_s);
     }
   }
-  const double period = 1.0 / options.pipeline.control_rate_hz;
+  const double period = 1.0 / options.tracker.control_rate_hz;
   int64_t tick =
       std::isfinite(t_first) ? static_cast<int64_t>(std::floor(t_first / period)) : 0;
   const bool any_tick = std::isfinite(t_first);

@@ -13,6 +13,7 @@ vantage_test(runtime_tests
     recording_test.cpp
     safety_test.cpp
     stabiliser_test.cpp
+    tracking_test.cpp
     types_test.cpp
   LIBS vantage::runtime)
 

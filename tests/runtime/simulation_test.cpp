@@ -53,7 +53,7 @@ SimulationOptions ShortRun(double duration_s) {
   o.camera_rate_hz = 10.0;
   o.image_width = 240;
   o.image_height = 180;
-  o.warmup_frames = 5;
+  o.tracker.warmup_frames = 5;
   return o;
 }
 
@@ -69,8 +69,8 @@ TEST(SimulationOptionsTest, ValidateNamesTheBadField) {
   o.physics_rate_hz = 100.0;
   EXPECT_NE(o.validate().find("physics_rate_hz"), std::string::npos);
   o = {};
-  o.threshold.position_threshold_m = -1.0;
-  EXPECT_NE(o.validate().find("threshold"), std::string::npos);
+  o.tracker.threshold.position_threshold_m = -1.0;
+  EXPECT_NE(o.validate().find("tracker: threshold"), std::string::npos);
   EXPECT_THROW(RunSimulation(SeedLab(), SeedLabLayout(), o), std::invalid_argument);
   EXPECT_THROW(RunSimulation(SeedLab(), layout::Layout{}, SimulationOptions{}),
                std::invalid_argument);
@@ -78,15 +78,15 @@ TEST(SimulationOptionsTest, ValidateNamesTheBadField) {
 
 TEST(SimulationOptionsTest, ValidatePrefixesNestedOptions) {
   SimulationOptions o;
-  o.control_rate_hz = 500.0;  // closed end
+  o.tracker.control_rate_hz = 500.0;  // closed end
   o.camera_rate_hz = 30.0;
   EXPECT_EQ(o.validate(), "");
   o.camera_rate_hz = 0.0;  // open end
-  o.goal.distance_m = -1.0;
+  o.tracker.goal.distance_m = -1.0;
   o.controller.max_yaw_rate = 0.0;
   EXPECT_EQ(o.validate(),
-            "camera_rate_hz must be in (0, 30] (got 0); goal: distance_m must be >= 0 "
-            "(got -1); controller: max_yaw_rate must be > 0 (got 0)");
+            "camera_rate_hz must be in (0, 30] (got 0); tracker: goal: distance_m must "
+            "be >= 0 (got -1); controller: max_yaw_rate must be > 0 (got 0)");
 }
 
 // Closed loop: the quadrotor starts hovering at the area's centre (1 m), the
@@ -134,7 +134,7 @@ TEST(RunSimulationTest, QuadrotorReachesTheGoalOfAStandingPerson) {
 TEST(RunSimulationTest, SameSeedSameMetricsOtherSeedOtherLog) {
   for (FusionMode mode : {FusionMode::kPaper, FusionMode::kKalman}) {
     SimulationOptions o = ShortRun(2.0);
-    o.fusion.mode = mode;
+    o.tracker.fusion.mode = mode;
     const SimulationSummary a = RunSimulation(SeedLab(), SeedLabLayout(), o);
     const SimulationSummary b = RunSimulation(SeedLab(), SeedLabLayout(), o);
     EXPECT_EQ(MetricsToJson(a.metrics), MetricsToJson(b.metrics));

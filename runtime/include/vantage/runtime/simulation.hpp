@@ -5,7 +5,7 @@
 //
 // Time line. Events are processed in time order:
 //  - warm-up, t in [-warmup_frames / camera_rate, 0): every camera delivers
-//    exactly `warmup_frames` frames of the empty room (no person, no quadrotor),
+//    exactly `tracker.warmup_frames` frames of the empty room (no person, no quadrotor),
 //    from which the detectors build their minimum-depth backgrounds (paper: the
 //    background is recorded before anything moves in);
 //  - at t = 0 the person appears at the start of its script and the quadrotor
@@ -15,7 +15,7 @@
 //  - each camera renders at its own times phase_i + k / rate (phases seeded,
 //    uniform in one frame period: unsynchronised), its detectors turn the frame
 //    into Detections that wait for the next control tick;
-//  - control ticks at `control_rate_hz`: all pending detections -> Fuser ->
+//  - control ticks at `tracker.control_rate_hz`: all pending detections -> Fuser ->
 //    person track -> GoalPlanner -> GoalThreshold -> GoalLowPass -> Safety ->
 //    Controller on the fused quadrotor track and the IMU yaw -> the model's
 //    command (zero-order hold);
@@ -44,29 +44,23 @@
 #include "vantage/layout/progress.hpp"
 #include "vantage/runtime/controller.hpp"
 #include "vantage/runtime/crazyflie_model.hpp"
-#include "vantage/runtime/detectors.hpp"
-#include "vantage/runtime/fusion.hpp"
-#include "vantage/runtime/goal.hpp"
 #include "vantage/runtime/metrics.hpp"
 #include "vantage/runtime/person_script.hpp"
 #include "vantage/runtime/safety.hpp"
+#include "vantage/runtime/tracking.hpp"
 
 namespace vantage::runtime {
 
 struct SimulationOptions {
   double duration_s = 0.0;  // simulated time after warm-up; 0 = script duration + 2 s
   uint64_t seed = 1;        // camera phases, depth noise, IMU drift
-  FusionOptions fusion;     // mode default kalman (`--fusion paper|kalman`)
+  // Detectors, fusion and goal chain (tracking.hpp). Its control_rate_hz also
+  // paces the controller, its warmup_frames the cameras' empty-room frames.
+  TrackerOptions tracker;
   double camera_rate_hz = 30.0;  // Kinect v1: 30 Hz; (0, 30]
   int image_width = 320;         // rendered resolution (Kinect: 640 x 480)
   int image_height = 240;
-  // Fusion + goal + control ticks. 100 Hz: the paper's code base (Dunkley's
-  // crazyflieROS, which the paper says it extended) runs its PID in the
-  // joystick callback at 100 Hz, and the Crazyflie link streams setpoints at
-  // that rate; fused positions still arrive per Kinect frame (30 Hz).
-  double control_rate_hz = 100.0;
   double physics_rate_hz = 1000.0;  // >= 500 (CrazyflieModel)
-  int warmup_frames = 30;           // background frames per camera (1 s at 30 Hz)
   // Person: a YAML script (person_script.hpp), or, when empty, the paper's
   // experiment path (PaperExperimentScript) on the ROI's floor rectangle with
   // `stand_s` per stand.
@@ -105,33 +99,17 @@ struct SimulationOptions {
   std::optional<Eigen::Vector3d> quad_start;  // default: ROI floor centre at 1.0 m
   double quad_start_yaw = 0.0;                // rad
   double startup_grace_s = 1.0;  // open-loop hover at most this long before a fix
-  // Front/back of the facing: a depth silhouette cannot tell them apart, so the
-  // person detectors take a sign prior (PersonDetector::SetYawHint). The loop
-  // gives, in this order: the fused track's walking direction while it moves
-  // faster than `walking_hint_speed_mps` (people walk forwards), else the fused
-  // track's yaw (continuity), and at t = 0 the script's start facing when
-  // `known_start_facing` (OpenNI likewise needs the user to pose facing a
-  // camera before it tracks; false: no prior, each camera assumes it sees the
-  // front).
+  // The tracker's facing prior at t = 0 (TrackerOptions) is the script's start
+  // facing when `known_start_facing` (OpenNI likewise needs the user to pose
+  // facing a camera before it tracks; false: no prior, each camera assumes it
+  // sees the front).
   bool known_start_facing = true;
-  double walking_hint_speed_mps = 0.4;
   // Cameras count as detecting an object when their latest frame (no older than
   // 1.5 frame periods) has a detection of its kind within this of the truth.
   double detection_match_m = 0.5;
-  GoalPlannerOptions goal;
-  GoalThresholdOptions threshold;
-  // Eq. 9's weight w (paper: 0.98) applies per step at `low_pass_reference_hz`;
-  // it is converted to control_rate_hz (same time constant). The paper's "time
-  // step i" is its control step; it does not state the rate. 100 Hz (the
-  // default control rate above) gives a time constant of 1 / (100 (1 - w)) =
-  // 0.5 s; 30 Hz (one step per Kinect frame) 1.7 s.
-  GoalLowPassOptions low_pass;
-  double low_pass_reference_hz = 100.0;
   ControllerOptions controller;
   SafetyOptions safety;
   CrazyflieOptions quadrotor;  // physics_rate_hz, seed and IMU drift set from above
-  PersonDetectorOptions person_detector;        // warmup_frames set from above
-  QuadrotorDetectorOptions quadrotor_detector;  // warmup_frames set from above
   MetricsOptions metrics;
   // Output folder for metrics.json (deterministic), timing.json (wall clock) and
   // log.csv; created if missing; every file written atomically; empty = write

@@ -3,8 +3,10 @@
 // depth) and `vantage track` (recorded depth): per-camera detectors -> pending
 // detections -> Fuser -> selected person/quadrotor tracks -> GoalPlanner ->
 // GoalThreshold -> GoalLowPass, with the person detectors' facing-sign hints
-// (SimulationOptions::known_start_facing, walking_hint_speed_mps).
+// (TrackerOptions::walking_hint_speed_mps, the start facing).
 
+#include <Eigen/Core>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -12,10 +14,49 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/runtime/detectors.hpp"
+#include "vantage/runtime/fusion.hpp"
+#include "vantage/runtime/goal.hpp"
+#include "vantage/runtime/metrics.hpp"
 #include "vantage/runtime/recording.hpp"
-#include "vantage/runtime/simulation.hpp"
 
 namespace vantage::runtime {
+
+// The tracker's settings, the same for `vantage simulate`
+// (SimulationOptions::tracker) and `vantage track` (TrackingOptions::tracker).
+struct TrackerOptions {
+  FusionOptions fusion;  // mode default kalman (`--fusion paper|kalman`)
+  // Fusion + goal ticks (and the simulator's control ticks), Hz, [5, 500].
+  // 100 Hz: the paper's code base (Dunkley's crazyflieROS, which the paper says
+  // it extended) runs its PID in the joystick callback at 100 Hz, and the
+  // Crazyflie link streams setpoints at that rate; fused positions still arrive
+  // per Kinect frame (30 Hz).
+  double control_rate_hz = 100.0;
+  // Frames per camera that build the detectors' backgrounds (1 s at 30 Hz; no
+  // detections meanwhile), >= 1. It replaces both detectors' own warmup_frames.
+  int warmup_frames = 30;
+  PersonDetectorOptions person_detector;        // warmup_frames: see above
+  QuadrotorDetectorOptions quadrotor_detector;  // warmup_frames: see above
+  GoalPlannerOptions goal;
+  GoalThresholdOptions threshold;
+  // Eq. 9's weight w (paper: 0.98) applies per step at `low_pass_reference_hz`
+  // ((0, 1000]); it is converted to control_rate_hz (same time constant). The
+  // paper's "time step i" is its control step; it does not state the rate.
+  // 100 Hz (the default control rate above) gives a time constant of
+  // 1 / (100 (1 - w)) = 0.5 s; 30 Hz (one step per Kinect frame) 1.7 s.
+  GoalLowPassOptions low_pass;
+  double low_pass_reference_hz = 100.0;
+  // Front/back of the facing: a depth silhouette cannot tell them apart, so the
+  // person detectors take a sign prior (PersonDetector::SetYawHint). The
+  // tracker gives, in this order: the fused track's walking direction (its
+  // displacement over the last `walking_window_s`, > 0) while it moves faster
+  // than `walking_hint_speed_mps` (>= 0; people walk forwards), else the fused
+  // track's yaw (continuity), and on the first tick the start facing it was
+  // given (TrackingPipeline).
+  double walking_hint_speed_mps = 0.4;
+  double walking_window_s = 0.5;
+  std::string validate() const;  // empty = OK; else every problem, "; "-joined
+};
 
 // One control tick's tracker output.
 struct TrackingTick {
@@ -30,10 +71,10 @@ struct TrackingTick {
 // Not thread-safe; one per run.
 class TrackingPipeline {
  public:
-  // Uses options' fusion, goal, threshold, low_pass (+ reference and control
-  // rates), person/quadrotor detector options (warmup_frames from options) and
-  // walking_hint_speed_mps. `start_yaw` (rad): the facing hint of the first tick.
-  TrackingPipeline(const SimulationOptions& options, size_t num_cameras,
+  // `start_yaw` (rad): the facing hint of the first tick (none: each camera
+  // assumes it sees the front). Throws std::invalid_argument when
+  // options.validate() fails.
+  TrackingPipeline(const TrackerOptions& options, size_t num_cameras,
                    std::optional<double> start_yaw);
 
   // Camera `camera`'s detectors on one frame (the first warmup_frames frames
@@ -63,6 +104,7 @@ class TrackingPipeline {
   GoalThreshold threshold_;
   GoalLowPass low_pass_;
   double walking_hint_speed_mps_;
+  double walking_window_s_;
   std::optional<double> start_yaw_;
   bool first_tick_ = true;
   std::vector<Detection> pending_;
@@ -74,12 +116,8 @@ class TrackingPipeline {
 // ---- `vantage track`: replay of a depth recording -------------------------------------
 
 struct TrackingOptions {
-  // The tracker's settings, as `vantage simulate` uses them: fusion (mode
-  // default kalman), control_rate_hz (fusion + goal ticks, [5, 500]),
-  // warmup_frames (per camera: the first frames build the background), goal,
-  // threshold, low-pass, detectors, hints. The closed-loop fields (duration,
-  // quadrotor, controller, safety) are not used.
-  SimulationOptions pipeline;
+  // The tracker's settings, as `vantage simulate` uses them.
+  TrackerOptions tracker;
   // Facing hint of the first tick (rad; the simulator's known_start_facing);
   // empty = none (each camera assumes it sees the front).
   std::optional<double> start_yaw;
