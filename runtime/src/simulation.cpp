@@ -25,10 +25,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Ms(Clock::duration d) {
-  return std::chrono::duration<double, std::milli>(d).count();
-}
-
 struct Bounds3 {
   Eigen::Vector3d min =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -116,6 +112,456 @@ std::string JoinPath(const std::string& dir, const std::string& name) {
   return (std::filesystem::path(dir) / name).string();
 }
 
+// The person's script and the summary's name for it.
+struct PersonPath {
+  PersonScriptSpec spec;
+  std::string description;
+};
+
+PersonPath ChoosePersonPath(const SimulationOptions& options, const Bounds3& roi) {
+  if (options.script) return {*options.script, "given script"};
+  if (!options.path_file.empty())
+    return {LoadPersonScript(options.path_file), options.path_file};
+  std::ostringstream d;
+  d << "paper experiment (stand " << options.stand_s << " s)";
+  return {PaperExperimentScript(roi.min.head<2>(), roi.max.head<2>(), options.stand_s),
+          d.str()};
+}
+
+// The model's options: physics rate, seed and IMU drift from the simulation's.
+CrazyflieOptions QuadrotorOptions(const SimulationOptions& options) {
+  CrazyflieOptions q = options.quadrotor;
+  q.physics_rate_hz = options.physics_rate_hz;
+  q.seed = detail::MixKey(options.seed, 0x51);
+  q.imu_yaw_drift_rate = options.noise ? options.imu_yaw_drift_rate : 0.0;
+  q.imu_yaw_random_walk = options.noise ? options.imu_yaw_random_walk : 0.0;
+  if (const std::string e = q.validate(); !e.empty())
+    throw std::invalid_argument("SimulationOptions.quadrotor: " + e);
+  return q;
+}
+
+// Where the quadrotor hovers at t = 0.
+Eigen::Vector3d QuadStart(const SimulationOptions& options, const World& world) {
+  return options.quad_start.value_or(
+      Eigen::Vector3d(0.5 * (world.roi.min.x() + world.roi.max.x()),
+                      0.5 * (world.roi.min.y() + world.roi.max.y()), 1.0));
+}
+
+// What the cameras see: the scripted person and the quadrotor at its latest
+// pose once the run has started (the empty room during warm-up).
+std::shared_ptr<const SceneSource> MakeSceneSource(
+    std::shared_ptr<const PersonScript> script, std::shared_ptr<const LiveState> live) {
+  const QuadrotorShape shape;
+  return std::make_shared<FunctionSceneSource>([script, live, shape](double t) {
+    DynamicScene s;
+    s.time_s = t;
+    if (t >= 0.0 && live->present) {
+      AddScriptedPerson(*script, t, 0, &s);
+      AddQuadrotor(live->world_T_quad, shape, 0, &s);
+    }
+    return s;
+  });
+}
+
+// One simulated depth camera per layout pose, with seeded phases (exactly
+// warmup_frames frames before t = 0) and noise streams.
+std::vector<std::unique_ptr<SimulatedDepthCamera>> MakeCameras(
+    const geometry::Scene& scene, const SimulationOptions& options,
+    const std::vector<geometry::Pose>& poses,
+    const geometry::PinholeIntrinsics& intrinsics,
+    const std::shared_ptr<const DepthRenderer>& renderer,
+    const std::shared_ptr<const SceneSource>& source, double duration) {
+  const double period = 1.0 / options.camera_rate_hz;
+  std::mt19937_64 rng(detail::MixKey(options.seed, 0xCA));
+  std::uniform_real_distribution<double> phase01(0.0, 1.0);
+  std::vector<std::unique_ptr<SimulatedDepthCamera>> cameras;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    DepthCameraOptions co;
+    co.camera_id = static_cast<int>(i);
+    co.world_T_camera = poses[i];
+    co.intrinsics = intrinsics;
+    co.min_depth_m = scene.camera.min_depth_m;
+    co.max_depth_m = scene.camera.max_depth_m;
+    co.rate_hz = options.camera_rate_hz;
+    // Exactly warmup_frames frames before t = 0, the next in [0, period).
+    co.phase_s = (phase01(rng) - options.tracker.warmup_frames) * period;
+    co.end_time_s = duration;
+    co.noise.enabled = options.noise;
+    co.noise.seed = detail::MixKey(options.seed, 0x100 + i);
+    cameras.push_back(std::make_unique<SimulatedDepthCamera>(renderer, source, co));
+  }
+  return cameras;
+}
+
+// The poses the detectors believe (calibration error; own stream so that the
+// camera phases and noise do not change with it).
+std::vector<geometry::Pose> CalibratedPoses(std::vector<geometry::Pose> poses,
+                                            const SimulationOptions& options) {
+  if (options.calibration_angle_rad <= 0.0 && options.calibration_translation_m <= 0.0)
+    return poses;
+  std::mt19937_64 cal_rng(detail::MixKey(options.seed, 0xCAB));
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (geometry::Pose& p : poses) {
+    const double a = options.calibration_angle_rad;
+    const geometry::YawPitchRoll delta{a * u(cal_rng), a * u(cal_rng), a * u(cal_rng)};
+    const Eigen::Vector3d shift(u(cal_rng), u(cal_rng), u(cal_rng));
+    p.linear() = p.linear() * geometry::RotationFromYpr(delta);
+    p.translation() += options.calibration_translation_m * shift;
+  }
+  return poses;
+}
+
+// Wall-clock cost of the loop's parts (SimulationTiming).
+struct LoopClocks {
+  Clock::duration render{}, detect{}, fuse{}, control{}, physics{};
+  Clock::time_point loop_start = Clock::now();
+  bool loop_started = false;
+  // The loop's clock starts with its first post-warm-up event.
+  void StartLoop() {
+    if (loop_started) return;
+    loop_started = true;
+    loop_start = Clock::now();
+  }
+};
+
+// The closed loop after its set-up: camera frames and control ticks in time
+// order (simulation.hpp), filling summary->log and the frame/tick counts.
+class ClosedLoop {
+ public:
+  ClosedLoop(const geometry::Scene& scene, const layout::Layout& layout,
+             const SimulationOptions& options, SimulationSummary* summary)
+      : options_(options),
+        summary_(summary),
+        world_(MakeWorld(scene)),
+        path_(ChoosePersonPath(options, world_.roi)),
+        script_(std::make_shared<const PersonScript>(path_.spec)),
+        duration_(options.duration_s > 0.0 ? options.duration_s
+                                           : script_->duration_s() + 2.0),
+        quad_options_(QuadrotorOptions(options)),
+        model_(quad_options_,
+               CrazyflieModel::Hovering(quad_options_, QuadStart(options, world_),
+                                        options.quad_start_yaw)),
+        intrinsics_(geometry::PinholeIntrinsics::FromFov(
+            scene.camera.hfov_rad, scene.camera.vfov_rad, options.image_width,
+            options.image_height)),
+        poses_(layout.Poses()),
+        cameras_(MakeCameras(scene, options, poses_, intrinsics_,
+                             std::make_shared<const DepthRenderer>(world_.room),
+                             MakeSceneSource(script_, live_), duration_)),
+        full_fov_(scene.camera.FullFov()),
+        calibrated_(CalibratedPoses(poses_, options)),
+        tracker_(options.tracker, poses_.size(),
+                 options.known_start_facing ? std::optional<double>(path_.spec.start_yaw)
+                                            : std::nullopt),
+        // The geofence is the simulated room (enclosure walls, floor, ceiling);
+        // the safety margin keeps the goal 0.3 m off them. The ROI is not a
+        // fence: the paper's path puts goals on its boundary (centre stand
+        // facing -pi).
+        safety_(options.safety,
+                Geofence::FromBox(
+                    {world_.inner_min.x(), world_.inner_min.y(), 0.0},
+                    {world_.inner_max.x(), world_.inner_max.y(), world_.ceiling_z})),
+        controller_(options.controller),
+        last_person_match_(poses_.size(), -1e300),
+        last_quad_match_(poses_.size(), -1e300) {
+    summary_->path_description = path_.description;
+    if (!options.record_dir.empty()) {
+      std::vector<RecordedCamera> recorded;
+      for (size_t i = 0; i < poses_.size(); ++i)
+        recorded.push_back(RecordedCamera{static_cast<int>(i), layout.cameras[i].id,
+                                          intrinsics_, calibrated_[i]});
+      recorder_.Open(options.record_dir, std::move(recorded));
+    }
+  }
+
+  double duration() const { return duration_; }
+  const LoopClocks& clocks() const { return clocks_; }
+  RecordingWriter& recorder() { return recorder_; }
+
+  void Run(const layout::StopToken* stop, const SimulationProgress& progress) {
+    const double control_period = 1.0 / options_.tracker.control_rate_hz;
+    int64_t tick = 0;
+    double next_progress = 0.0;
+    summary_->log.reserve(
+        static_cast<size_t>(duration_ * options_.tracker.control_rate_hz) + 2);
+    while (true) {
+      double t_cam = 0.0;
+      const size_t cam = NextCamera(&t_cam);
+      const double t_tick = tick * control_period;
+      if (t_tick > duration_ + 1e-9 && !(t_cam <= duration_)) break;
+      if (t_cam < t_tick) {
+        CameraFrame(cam, t_cam);
+        continue;
+      }
+      ++tick;
+      ControlTick(t_tick);
+      if (progress && t_tick >= next_progress) {
+        progress(t_tick, duration_);
+        next_progress = t_tick + 0.5;
+      }
+      if (stop && stop->stop_requested()) {
+        summary_->stopped = true;
+        break;
+      }
+    }
+  }
+
+ private:
+  // The camera with the earliest next frame and that frame's time (+inf: none).
+  size_t NextCamera(double* t_cam) const {
+    *t_cam = std::numeric_limits<double>::infinity();
+    size_t cam = 0;
+    for (size_t i = 0; i < cameras_.size(); ++i) {
+      const double ti = cameras_[i]->next_timestamp_s();
+      if (ti < *t_cam) {
+        *t_cam = ti;
+        cam = i;
+      }
+    }
+    return cam;
+  }
+
+  void AdvanceModel(double t) {
+    if (t <= model_.state().time_s) return;
+    const auto c0 = Clock::now();
+    model_.Advance(t - model_.state().time_s);
+    clocks_.physics += Clock::now() - c0;
+  }
+
+  bool InOutage(size_t cam, double timestamp_s) const {
+    return std::any_of(options_.camera_outages.begin(), options_.camera_outages.end(),
+                       [&](const SimulationOptions::CameraOutage& c) {
+                         return c.camera == static_cast<int>(cam) &&
+                                timestamp_s >= c.from_s && timestamp_s < c.to_s;
+                       });
+  }
+
+  // Camera `cam` renders its frame at t_cam (the world as of then), its
+  // detectors run on it, and the detections wait for the next control tick.
+  void CameraFrame(size_t cam, double t_cam) {
+    if (t_cam >= 0.0) {
+      clocks_.StartLoop();
+      AdvanceModel(t_cam);
+      live_->present = true;
+      live_->world_T_quad = PoseOf(model_.state());
+      ++summary_->timing.frames;
+    }
+    const auto c0 = Clock::now();
+    std::optional<DepthFrame> frame = cameras_[cam]->Next();
+    const auto c1 = Clock::now();
+    if (t_cam >= 0.0) clocks_.render += c1 - c0;
+    if (!frame || InOutage(cam, frame->timestamp_s)) return;
+    frame->world_T_camera = calibrated_[cam];
+    const std::vector<Detection> dets = tracker_.Detect(cam, *frame);
+    if (t_cam >= 0.0) clocks_.detect += Clock::now() - c1;
+    if (recorder_.is_open()) recorder_.Add(*frame);
+    if (frame->timestamp_s >= 0.0) {
+      MatchDetections(cam, frame->timestamp_s, dets);
+      tracker_.Queue(dets);
+    }
+  }
+
+  // Notes when camera `cam` last detected the person / the quadrotor near the
+  // truth (the "cameras detecting" counts).
+  void MatchDetections(size_t cam, double timestamp_s,
+                       const std::vector<Detection>& dets) {
+    const Eigen::Vector3d head = script_->StateAt(timestamp_s).head_world;
+    const Eigen::Vector3d quad = model_.state().position_world;
+    for (const Detection& d : dets) {
+      if (d.kind == ObjectKind::kPerson &&
+          (d.position_world - head).norm() <= options_.detection_match_m)
+        last_person_match_[cam] = timestamp_s;
+      if (d.kind == ObjectKind::kQuadrotor &&
+          (d.position_world - quad).norm() <= options_.detection_match_m)
+        last_quad_match_[cam] = timestamp_s;
+    }
+  }
+
+  // Fusion, goal chain, safety and controller at t; one log row.
+  void ControlTick(double t) {
+    clocks_.StartLoop();
+    AdvanceModel(t);
+    ++summary_->timing.ticks;
+    const auto c0 = Clock::now();
+    TrackingTick tracked;
+    tracker_.Fuse(t, &tracked);
+    const auto c1 = Clock::now();
+    clocks_.fuse += c1 - c0;
+    LogRow row;
+    row.time_s = t;
+    tracker_.UpdateGoal(t, &tracked);
+    row.goal_raw = tracked.goal_raw;
+    row.goal_held = tracked.goal_held;
+    row.goal_filtered = tracked.goal_filtered;
+    const double imu_yaw = model_.ImuYaw();
+    const AttitudeCommand cmd = Command(t, imu_yaw, &row);
+    model_.SetCommand(cmd);
+    row.command = cmd;
+    clocks_.control += Clock::now() - c1;
+    RecordTruth(t, imu_yaw, tracked, &row);
+    summary_->log.push_back(std::move(row));
+  }
+
+  // The safety filter and the controller on the latest tracks (open-loop level
+  // hover until the safety filter starts); sets row->mode and goal_command.
+  AttitudeCommand Command(double t, double imu_yaw, LogRow* row) {
+    const std::optional<Track>& last_person = tracker_.last_person();
+    const std::optional<Track>& last_quad = tracker_.last_quad();
+    AttitudeCommand cmd;
+    cmd.thrust_n = quad_options_.HoverThrust();  // open-loop level hover by default
+    if (!safety_started_ && (last_quad || t >= options_.startup_grace_s))
+      safety_started_ = true;
+    if (!safety_started_) return cmd;
+    SafetyInput in;
+    in.time_s = t;
+    in.goal = row->goal_filtered;
+    if (last_person) {
+      in.person_world = last_person->position_world;
+      in.person_last_seen_s = last_person->last_update_s;
+    }
+    if (last_quad) {
+      in.quadrotor = FlatPose{last_quad->position_world, imu_yaw};
+      in.quadrotor_last_seen_s = last_quad->last_update_s;
+    }
+    const SafetyOutput out = safety_.Update(in);
+    row->mode = out.mode;
+    if (out.motors_off) {
+      cmd = AttitudeCommand{};
+    } else if (out.mode == FlightMode::kBlindDescent) {
+      cmd = safety_.BlindDescentCommand(quad_options_.HoverThrust());
+    } else if (out.has_goal && in.quadrotor) {
+      row->goal_command = out.goal;
+      cmd = controller_.Update(out.goal, *in.quadrotor, t);
+    }
+    return cmd;
+  }
+
+  // Truth, fused tracks and camera counts of the row at t.
+  void RecordTruth(double t, double imu_yaw, const TrackingTick& tracked, LogRow* row) {
+    const PersonState ps = script_->StateAt(t);
+    row->person_head_truth = ps.head_world;
+    row->person_yaw_truth = ps.yaw;
+    const FlatPose qt = model_.TruePose();
+    row->quad_truth = qt.position_world;
+    row->quad_yaw_truth = qt.yaw;
+    row->quad_imu_yaw = imu_yaw;
+    if (tracked.person)
+      row->person_fused = TrackSample{tracked.person->id, tracked.person->position_world,
+                                      tracked.person->yaw};
+    if (tracked.quad)
+      row->quad_fused =
+          TrackSample{tracked.quad->id, tracked.quad->position_world, std::nullopt};
+    const double recent = 1.5 * camera_period_;
+    for (size_t i = 0; i < poses_.size(); ++i) {
+      row->person_cameras_fov += InFov(poses_[i], full_fov_, row->person_head_truth);
+      row->quad_cameras_fov += InFov(poses_[i], full_fov_, row->quad_truth);
+      row->person_cameras_detecting += t - last_person_match_[i] <= recent;
+      row->quad_cameras_detecting += t - last_quad_match_[i] <= recent;
+    }
+  }
+
+  const SimulationOptions& options_;
+  const double camera_period_ = 1.0 / options_.camera_rate_hz;
+  SimulationSummary* summary_;
+  const World world_;
+  const PersonPath path_;
+  const std::shared_ptr<const PersonScript> script_;
+  const double duration_;
+  const CrazyflieOptions quad_options_;
+  CrazyflieModel model_;
+  const std::shared_ptr<LiveState> live_ = std::make_shared<LiveState>();
+  const geometry::PinholeIntrinsics intrinsics_;
+  const std::vector<geometry::Pose> poses_;
+  std::vector<std::unique_ptr<SimulatedDepthCamera>> cameras_;
+  const geometry::FovLimits full_fov_;
+  const std::vector<geometry::Pose> calibrated_;
+  TrackingPipeline tracker_;
+  Safety safety_;
+  Controller controller_;
+  RecordingWriter recorder_;
+  LoopClocks clocks_;
+  std::vector<double> last_person_match_, last_quad_match_;
+  bool safety_started_ = false;
+};
+
+double Ms(Clock::duration d) {
+  return std::chrono::duration<double, std::milli>(d).count();
+}
+
+// The summary's wall-clock and CPU figures.
+void FillTiming(const LoopClocks& clocks, Clock::time_point wall_start,
+                std::clock_t cpu_start, size_t n_cam, const SimulationOptions& options,
+                SimulationSummary* summary) {
+  SimulationTiming& tm = summary->timing;
+  const double loop_wall =
+      std::chrono::duration<double>(Clock::now() - clocks.loop_start).count();
+  tm.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  tm.realtime_factor = loop_wall > 0.0 ? summary->simulated_s / loop_wall : 0.0;
+  tm.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  tm.cpu_realtime_factor = tm.cpu_s > 0.0 ? summary->simulated_s / tm.cpu_s : 0.0;
+  if (tm.frames > 0) {
+    tm.render_ms_per_frame = Ms(clocks.render) / tm.frames;
+    tm.detect_ms_per_frame = Ms(clocks.detect) / tm.frames;
+  }
+  if (tm.ticks > 0) {
+    tm.fuse_ms_per_tick = Ms(clocks.fuse) / tm.ticks;
+    tm.control_ms_per_tick = Ms(clocks.control) / tm.ticks;
+    tm.physics_ms_per_tick = Ms(clocks.physics) / tm.ticks;
+  }
+  // One frame per camera per camera period, ticks per camera period.
+  tm.pipeline_ms_per_period = tm.detect_ms_per_frame * static_cast<double>(n_cam) +
+                              (tm.fuse_ms_per_tick + tm.control_ms_per_tick) *
+                                  options.tracker.control_rate_hz /
+                                  options.camera_rate_hz;
+}
+
+// metrics.json, timing.json and log.csv in options.output_dir (when set).
+void WriteOutputs(const SimulationOptions& options, size_t n_cam,
+                  SimulationSummary* summary) {
+  if (options.output_dir.empty()) return;
+  layout::CreateFolder(options.output_dir);
+  const nlohmann::json run = {
+      {"seed", options.seed},
+      {"fusion", std::string(ToString(options.tracker.fusion.mode))},
+      {"cameras", n_cam},
+      {"camera_rate_hz", options.camera_rate_hz},
+      {"resolution", {options.image_width, options.image_height}},
+      {"control_rate_hz", options.tracker.control_rate_hz},
+      {"noise", options.noise},
+      {"calibration_error_deg", geometry::RadToDeg(options.calibration_angle_rad)},
+      {"calibration_error_m", options.calibration_translation_m},
+      {"goal_filter_hz", options.tracker.low_pass_reference_hz},
+      {"max_speed_mps", options.controller.max_speed_mps},
+      {"stand_s", options.stand_s},
+      {"stopped", summary->stopped},
+      {"simulated_s", summary->simulated_s}};
+  const std::string metrics_path = JoinPath(options.output_dir, "metrics.json");
+  layout::WriteFileAtomically(
+      metrics_path, MetricsToJson(summary->metrics, nlohmann::json{{"run", run}}.dump()));
+  summary->files.push_back(metrics_path);
+  // Wall-clock figures vary from run to run: kept out of metrics.json.
+  const SimulationTiming& tm = summary->timing;
+  const nlohmann::ordered_json timing = {
+      {"wall_s", tm.wall_s},
+      {"realtime_factor", tm.realtime_factor},
+      {"cpu_s", tm.cpu_s},
+      {"cpu_realtime_factor", tm.cpu_realtime_factor},
+      {"frames", tm.frames},
+      {"ticks", tm.ticks},
+      {"render_ms_per_frame", tm.render_ms_per_frame},
+      {"detect_ms_per_frame", tm.detect_ms_per_frame},
+      {"fuse_ms_per_tick", tm.fuse_ms_per_tick},
+      {"control_ms_per_tick", tm.control_ms_per_tick},
+      {"physics_ms_per_tick", tm.physics_ms_per_tick},
+      {"pipeline_ms_per_period", tm.pipeline_ms_per_period}};
+  const std::string timing_path = JoinPath(options.output_dir, "timing.json");
+  layout::WriteFileAtomically(timing_path, timing.dump(2) + "\n");
+  summary->files.push_back(timing_path);
+  const std::string log_path = JoinPath(options.output_dir, "log.csv");
+  layout::WriteFileAtomically(log_path, LogToCsv(summary->log));
+  summary->files.push_back(log_path);
+}
+
 }  // namespace
 
 std::string SimulationOptions::validate() const {
@@ -186,352 +632,20 @@ SimulationSummary RunSimulation(const geometry::Scene& scene,
   const auto wall_start = Clock::now();
   const std::clock_t cpu_start = std::clock();
   SimulationSummary summary;
-  summary.num_cameras = static_cast<int>(layout.cameras.size());
+  const size_t n_cam = layout.cameras.size();
+  summary.num_cameras = static_cast<int>(n_cam);
 
-  // ---- world, person, quadrotor ------------------------------------------------
-  const World world = MakeWorld(scene);
-  PersonScriptSpec spec;
-  if (options.script) {
-    spec = *options.script;
-    summary.path_description = "given script";
-  } else if (!options.path_file.empty()) {
-    spec = LoadPersonScript(options.path_file);
-    summary.path_description = options.path_file;
-  } else {
-    spec = PaperExperimentScript(world.roi.min.head<2>(), world.roi.max.head<2>(),
-                                 options.stand_s);
-    std::ostringstream d;
-    d << "paper experiment (stand " << options.stand_s << " s)";
-    summary.path_description = d.str();
-  }
-  const auto script = std::make_shared<const PersonScript>(spec);
-  const double duration =
-      options.duration_s > 0.0 ? options.duration_s : script->duration_s() + 2.0;
-
-  CrazyflieOptions quad_options = options.quadrotor;
-  quad_options.physics_rate_hz = options.physics_rate_hz;
-  quad_options.seed = detail::MixKey(options.seed, 0x51);
-  quad_options.imu_yaw_drift_rate = options.noise ? options.imu_yaw_drift_rate : 0.0;
-  quad_options.imu_yaw_random_walk = options.noise ? options.imu_yaw_random_walk : 0.0;
-  if (const std::string e = quad_options.validate(); !e.empty())
-    throw std::invalid_argument("SimulationOptions.quadrotor: " + e);
-  const Eigen::Vector3d start = options.quad_start.value_or(
-      Eigen::Vector3d(0.5 * (world.roi.min.x() + world.roi.max.x()),
-                      0.5 * (world.roi.min.y() + world.roi.max.y()), 1.0));
-  CrazyflieModel model(quad_options, CrazyflieModel::Hovering(quad_options, start,
-                                                              options.quad_start_yaw));
-
-  // ---- cameras and detectors ------------------------------------------------------
-  auto live = std::make_shared<LiveState>();
-  const QuadrotorShape shape;
-  auto source = std::make_shared<FunctionSceneSource>([script, live, shape](double t) {
-    DynamicScene s;
-    s.time_s = t;
-    if (t >= 0.0 && live->present) {
-      AddScriptedPerson(*script, t, 0, &s);
-      AddQuadrotor(live->world_T_quad, shape, 0, &s);
-    }
-    return s;
-  });
-  const auto renderer = std::make_shared<const DepthRenderer>(world.room);
-  const geometry::PinholeIntrinsics intrinsics =
-      geometry::PinholeIntrinsics::FromFov(scene.camera.hfov_rad, scene.camera.vfov_rad,
-                                           options.image_width, options.image_height);
-  const double period = 1.0 / options.camera_rate_hz;
-  std::mt19937_64 rng(detail::MixKey(options.seed, 0xCA));
-  std::uniform_real_distribution<double> phase01(0.0, 1.0);
-  const std::vector<geometry::Pose> poses = layout.Poses();
-  const size_t n_cam = poses.size();
-  std::vector<std::unique_ptr<SimulatedDepthCamera>> cameras;
-  for (size_t i = 0; i < n_cam; ++i) {
-    DepthCameraOptions co;
-    co.camera_id = static_cast<int>(i);
-    co.world_T_camera = poses[i];
-    co.intrinsics = intrinsics;
-    co.min_depth_m = scene.camera.min_depth_m;
-    co.max_depth_m = scene.camera.max_depth_m;
-    co.rate_hz = options.camera_rate_hz;
-    // Exactly warmup_frames frames before t = 0, the next in [0, period).
-    co.phase_s = (phase01(rng) - options.tracker.warmup_frames) * period;
-    co.end_time_s = duration;
-    co.noise.enabled = options.noise;
-    co.noise.seed = detail::MixKey(options.seed, 0x100 + i);
-    cameras.push_back(std::make_unique<SimulatedDepthCamera>(renderer, source, co));
-  }
-  const geometry::FovLimits full_fov = scene.camera.FullFov();
-  // The poses the detectors believe (calibration error; own stream so that the
-  // camera phases and noise do not change with it).
-  std::vector<geometry::Pose> calibrated = poses;
-  if (options.calibration_angle_rad > 0.0 || options.calibration_translation_m > 0.0) {
-    std::mt19937_64 cal_rng(detail::MixKey(options.seed, 0xCAB));
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (geometry::Pose& p : calibrated) {
-      const double a = options.calibration_angle_rad;
-      const geometry::YawPitchRoll delta{a * u(cal_rng), a * u(cal_rng), a * u(cal_rng)};
-      const Eigen::Vector3d shift(u(cal_rng), u(cal_rng), u(cal_rng));
-      p.linear() = p.linear() * geometry::RotationFromYpr(delta);
-      p.translation() += options.calibration_translation_m * shift;
-    }
-  }
-
-  // ---- tracker, goal chain, safety, control ------------------------------------------
-  TrackingPipeline tracker(
-      options.tracker, n_cam,
-      options.known_start_facing ? std::optional<double>(spec.start_yaw) : std::nullopt);
-  // The geofence is the simulated room (enclosure walls, floor, ceiling); the
-  // safety margin keeps the goal 0.3 m off them. The ROI is not a fence: the
-  // paper's path puts goals on its boundary (centre stand facing -pi).
-  const Geofence fence =
-      Geofence::FromBox({world.inner_min.x(), world.inner_min.y(), 0.0},
-                        {world.inner_max.x(), world.inner_max.y(), world.ceiling_z});
-  Safety safety(options.safety, fence);
-  Controller controller(options.controller);
-
-  RecordingWriter recorder;
-  if (!options.record_dir.empty()) {
-    std::vector<RecordedCamera> recorded;
-    for (size_t i = 0; i < n_cam; ++i)
-      recorded.push_back(RecordedCamera{static_cast<int>(i), layout.cameras[i].id,
-                                        intrinsics, calibrated[i]});
-    recorder.Open(options.record_dir, std::move(recorded));
-  }
-
-  // ---- loop -------------------------------------------------------------------------
-  std::vector<double> last_person_match(n_cam, -1e300), last_quad_match(n_cam, -1e300);
-  bool safety_started = false;
-  const double control_period = 1.0 / options.tracker.control_rate_hz;
-  int64_t tick = 0;
-  double next_progress = 0.0;
-  Clock::duration render_t{}, detect_t{}, fuse_t{}, control_t{}, physics_t{};
-  auto wall_loop_start = Clock::now();
-  bool loop_clock_started = false;
-  summary.log.reserve(static_cast<size_t>(duration * options.tracker.control_rate_hz) +
-                      2);
-
-  auto advance_model = [&](double t) {
-    if (t <= model.state().time_s) return;
-    const auto c0 = Clock::now();
-    model.Advance(t - model.state().time_s);
-    physics_t += Clock::now() - c0;
-  };
-
-  while (true) {
-    double t_cam = std::numeric_limits<double>::infinity();
-    size_t cam = 0;
-    for (size_t i = 0; i < n_cam; ++i) {
-      const double ti = cameras[i]->next_timestamp_s();
-      if (ti < t_cam) {
-        t_cam = ti;
-        cam = i;
-      }
-    }
-    const double t_tick = tick * control_period;
-    if (t_tick > duration + 1e-9 && !(t_cam <= duration)) break;
-    if (t_cam < t_tick) {
-      // ---- a camera frame -------------------------------------------------------
-      if (t_cam >= 0.0) {
-        if (!loop_clock_started) {
-          loop_clock_started = true;
-          wall_loop_start = Clock::now();
-        }
-        advance_model(t_cam);
-        live->present = true;
-        live->world_T_quad = PoseOf(model.state());
-        ++summary.timing.frames;
-      }
-      const auto c0 = Clock::now();
-      std::optional<DepthFrame> frame = cameras[cam]->Next();
-      const auto c1 = Clock::now();
-      if (t_cam >= 0.0) render_t += c1 - c0;
-      if (!frame) continue;
-      const bool out = std::any_of(
-          options.camera_outages.begin(), options.camera_outages.end(),
-          [&](const SimulationOptions::CameraOutage& c) {
-            return c.camera == static_cast<int>(cam) && frame->timestamp_s >= c.from_s &&
-                   frame->timestamp_s < c.to_s;
-          });
-      if (out) continue;
-      frame->world_T_camera = calibrated[cam];
-      const std::vector<Detection> dets = tracker.Detect(cam, *frame);
-      if (t_cam >= 0.0) detect_t += Clock::now() - c1;
-      if (recorder.is_open()) recorder.Add(*frame);
-      if (frame->timestamp_s >= 0.0) {
-        const Eigen::Vector3d head = script->StateAt(frame->timestamp_s).head_world;
-        const Eigen::Vector3d quad = model.state().position_world;
-        for (const Detection& d : dets) {
-          if (d.kind == ObjectKind::kPerson &&
-              (d.position_world - head).norm() <= options.detection_match_m)
-            last_person_match[cam] = frame->timestamp_s;
-          if (d.kind == ObjectKind::kQuadrotor &&
-              (d.position_world - quad).norm() <= options.detection_match_m)
-            last_quad_match[cam] = frame->timestamp_s;
-        }
-        tracker.Queue(dets);
-      }
-      continue;
-    }
-
-    // ---- a control tick ---------------------------------------------------------------
-    const double t = t_tick;
-    ++tick;
-    if (!loop_clock_started) {
-      loop_clock_started = true;
-      wall_loop_start = Clock::now();
-    }
-    advance_model(t);
-    ++summary.timing.ticks;
-    const auto c0 = Clock::now();
-    TrackingTick tracked;
-    tracker.Fuse(t, &tracked);
-    const auto c1 = Clock::now();
-    fuse_t += c1 - c0;
-    const std::optional<Track>& person = tracked.person;
-    const std::optional<Track>& quad = tracked.quad;
-    const std::optional<Track>& last_person = tracker.last_person();
-    const std::optional<Track>& last_quad = tracker.last_quad();
-    LogRow row;
-    row.time_s = t;
-    tracker.UpdateGoal(t, &tracked);
-    row.goal_raw = tracked.goal_raw;
-    row.goal_held = tracked.goal_held;
-    row.goal_filtered = tracked.goal_filtered;
-
-    const double imu_yaw = model.ImuYaw();
-    AttitudeCommand cmd;
-    cmd.thrust_n = quad_options.HoverThrust();  // open-loop level hover by default
-    if (!safety_started && (last_quad || t >= options.startup_grace_s))
-      safety_started = true;
-    if (safety_started) {
-      SafetyInput in;
-      in.time_s = t;
-      in.goal = row.goal_filtered;
-      if (last_person) {
-        in.person_world = last_person->position_world;
-        in.person_last_seen_s = last_person->last_update_s;
-      }
-      if (last_quad) {
-        in.quadrotor = FlatPose{last_quad->position_world, imu_yaw};
-        in.quadrotor_last_seen_s = last_quad->last_update_s;
-      }
-      const SafetyOutput out = safety.Update(in);
-      row.mode = out.mode;
-      if (out.motors_off) {
-        cmd = AttitudeCommand{};
-      } else if (out.mode == FlightMode::kBlindDescent) {
-        cmd = safety.BlindDescentCommand(quad_options.HoverThrust());
-      } else if (out.has_goal && in.quadrotor) {
-        row.goal_command = out.goal;
-        cmd = controller.Update(out.goal, *in.quadrotor, t);
-      }
-    }
-    model.SetCommand(cmd);
-    row.command = cmd;
-    control_t += Clock::now() - c1;
-
-    // Truth and camera counts.
-    const PersonState ps = script->StateAt(t);
-    row.person_head_truth = ps.head_world;
-    row.person_yaw_truth = ps.yaw;
-    const FlatPose qt = model.TruePose();
-    row.quad_truth = qt.position_world;
-    row.quad_yaw_truth = qt.yaw;
-    row.quad_imu_yaw = imu_yaw;
-    if (person)
-      row.person_fused = TrackSample{person->id, person->position_world, person->yaw};
-    if (quad) row.quad_fused = TrackSample{quad->id, quad->position_world, std::nullopt};
-    const double recent = 1.5 * period;
-    for (size_t i = 0; i < n_cam; ++i) {
-      row.person_cameras_fov += InFov(poses[i], full_fov, row.person_head_truth);
-      row.quad_cameras_fov += InFov(poses[i], full_fov, row.quad_truth);
-      row.person_cameras_detecting += t - last_person_match[i] <= recent;
-      row.quad_cameras_detecting += t - last_quad_match[i] <= recent;
-    }
-    summary.log.push_back(std::move(row));
-
-    if (progress && t >= next_progress) {
-      progress(t, duration);
-      next_progress = t + 0.5;
-    }
-    if (stop && stop->stop_requested()) {
-      summary.stopped = true;
-      break;
-    }
-  }
+  ClosedLoop loop(scene, layout, options, &summary);
+  loop.Run(stop, progress);
   summary.simulated_s = summary.log.empty() ? 0.0 : summary.log.back().time_s;
-  if (recorder.is_open()) {
-    recorder.Finish();
-    summary.recorded_frames = recorder.frames();
-    summary.recorded_bytes = recorder.bytes();
+  if (loop.recorder().is_open()) {
+    loop.recorder().Finish();
+    summary.recorded_frames = loop.recorder().frames();
+    summary.recorded_bytes = loop.recorder().bytes();
   }
   summary.metrics = ComputeMetrics(summary.log, options.metrics);
-
-  // ---- timing ------------------------------------------------------------------------
-  SimulationTiming& tm = summary.timing;
-  const double loop_wall =
-      std::chrono::duration<double>(Clock::now() - wall_loop_start).count();
-  tm.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  tm.realtime_factor = loop_wall > 0.0 ? summary.simulated_s / loop_wall : 0.0;
-  tm.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  tm.cpu_realtime_factor = tm.cpu_s > 0.0 ? summary.simulated_s / tm.cpu_s : 0.0;
-  if (tm.frames > 0) {
-    tm.render_ms_per_frame = Ms(render_t) / tm.frames;
-    tm.detect_ms_per_frame = Ms(detect_t) / tm.frames;
-  }
-  if (tm.ticks > 0) {
-    tm.fuse_ms_per_tick = Ms(fuse_t) / tm.ticks;
-    tm.control_ms_per_tick = Ms(control_t) / tm.ticks;
-    tm.physics_ms_per_tick = Ms(physics_t) / tm.ticks;
-  }
-  // One frame per camera per camera period, ticks per camera period.
-  tm.pipeline_ms_per_period = tm.detect_ms_per_frame * static_cast<double>(n_cam) +
-                              (tm.fuse_ms_per_tick + tm.control_ms_per_tick) *
-                                  options.tracker.control_rate_hz /
-                                  options.camera_rate_hz;
-
-  // ---- outputs -----------------------------------------------------------------------
-  if (!options.output_dir.empty()) {
-    layout::CreateFolder(options.output_dir);
-    const nlohmann::json run = {
-        {"seed", options.seed},
-        {"fusion", std::string(ToString(options.tracker.fusion.mode))},
-        {"cameras", n_cam},
-        {"camera_rate_hz", options.camera_rate_hz},
-        {"resolution", {options.image_width, options.image_height}},
-        {"control_rate_hz", options.tracker.control_rate_hz},
-        {"noise", options.noise},
-        {"calibration_error_deg", geometry::RadToDeg(options.calibration_angle_rad)},
-        {"calibration_error_m", options.calibration_translation_m},
-        {"goal_filter_hz", options.tracker.low_pass_reference_hz},
-        {"max_speed_mps", options.controller.max_speed_mps},
-        {"stand_s", options.stand_s},
-        {"stopped", summary.stopped},
-        {"simulated_s", summary.simulated_s}};
-    const std::string metrics_path = JoinPath(options.output_dir, "metrics.json");
-    layout::WriteFileAtomically(
-        metrics_path,
-        MetricsToJson(summary.metrics, nlohmann::json{{"run", run}}.dump()));
-    summary.files.push_back(metrics_path);
-    // Wall-clock figures vary from run to run: kept out of metrics.json.
-    const nlohmann::ordered_json timing = {
-        {"wall_s", tm.wall_s},
-        {"realtime_factor", tm.realtime_factor},
-        {"cpu_s", tm.cpu_s},
-        {"cpu_realtime_factor", tm.cpu_realtime_factor},
-        {"frames", tm.frames},
-        {"ticks", tm.ticks},
-        {"render_ms_per_frame", tm.render_ms_per_frame},
-        {"detect_ms_per_frame", tm.detect_ms_per_frame},
-        {"fuse_ms_per_tick", tm.fuse_ms_per_tick},
-        {"control_ms_per_tick", tm.control_ms_per_tick},
-        {"physics_ms_per_tick", tm.physics_ms_per_tick},
-        {"pipeline_ms_per_period", tm.pipeline_ms_per_period}};
-    const std::string timing_path = JoinPath(options.output_dir, "timing.json");
-    layout::WriteFileAtomically(timing_path, timing.dump(2) + "\n");
-    summary.files.push_back(timing_path);
-    const std::string log_path = JoinPath(options.output_dir, "log.csv");
-    layout::WriteFileAtomically(log_path, LogToCsv(summary.log));
-    summary.files.push_back(log_path);
-  }
+  FillTiming(loop.clocks(), wall_start, cpu_start, n_cam, options, &summary);
+  WriteOutputs(options, n_cam, &summary);
   return summary;
 }
 
