@@ -16,6 +16,7 @@
 #include <limits>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <random>
 #include <tuple>
@@ -44,22 +45,28 @@ class StopEventHandler : public CbcEventHandler {
   const StopToken* stop_;
 };
 
+// Calls f(e) for every element e of `column`, ascending (no index vector).
+template <typename F>
+void ForEachElement(const Bitset& column, F&& f) {
+  const auto& words = column.words();
+  for (size_t w = 0; w < words.size(); ++w) {
+    uint64_t bits = words[w];
+    while (bits) {
+      f(w * 64 + static_cast<size_t>(std::countr_zero(bits)));
+      bits &= bits - 1;
+    }
+  }
+}
+
 // Elements of `problem` whose demand `chosen` leaves unmet (ascending).
 std::vector<size_t> UnmetElements(const SetCoverProblem& problem,
                                   const std::vector<int>& demand,
                                   const std::vector<int>& chosen) {
   std::vector<int> residual = demand;
-  for (int j : chosen) {
-    const auto& words = problem.columns[j].words();
-    for (size_t w = 0; w < words.size(); ++w) {
-      uint64_t bits = words[w];
-      while (bits) {
-        const size_t e = w * 64 + static_cast<size_t>(std::countr_zero(bits));
-        bits &= bits - 1;
-        if (residual[e] > 0) --residual[e];
-      }
-    }
-  }
+  for (int j : chosen)
+    ForEachElement(problem.columns[j], [&](size_t e) {
+      if (residual[e] > 0) --residual[e];
+    });
   std::vector<size_t> unmet;
   for (size_t e = 0; e < residual.size(); ++e)
     if (residual[e] > 0) unmet.push_back(e);
@@ -77,15 +84,9 @@ std::vector<int> GreedyComplete(const SetCoverProblem& problem,
   Bitset needy(problem.num_elements);
   auto take = [&](int j) {
     ++uses[j];
-    const auto& words = problem.columns[j].words();
-    for (size_t w = 0; w < words.size(); ++w) {
-      uint64_t bits = words[w];
-      while (bits) {
-        const size_t e = w * 64 + static_cast<size_t>(std::countr_zero(bits));
-        bits &= bits - 1;
-        if (residual[e] > 0 && --residual[e] == 0) needy.Reset(e);
-      }
-    }
+    ForEachElement(problem.columns[j], [&](size_t e) {
+      if (residual[e] > 0 && --residual[e] == 0) needy.Reset(e);
+    });
   };
   for (size_t e = 0; e < residual.size(); ++e)
     if (residual[e] > 0) needy.Set(e);
@@ -230,16 +231,7 @@ LocalSearchResult WeightedSwapSearch(const SetCoverProblem& problem,
       short_pos[e] = -1;
     }
   };
-  auto for_bits = [&](int j, auto&& f) {
-    const auto& words = problem.columns[j].words();
-    for (size_t w = 0; w < words.size(); ++w) {
-      uint64_t bits = words[w];
-      while (bits) {
-        f(w * 64 + static_cast<size_t>(std::countr_zero(bits)));
-        bits &= bits - 1;
-      }
-    }
-  };
+  auto for_bits = [&](int j, auto&& f) { ForEachElement(problem.columns[j], f); };
   for (int j : chosen) {
     ++uses[j];
     for_bits(j, [&](size_t e) { ++count[e]; });
@@ -570,17 +562,10 @@ CoverDemand ComputeDemand(const SetCoverProblem& problem) {
   CoverDemand d;
   const size_t m = problem.num_elements;
   d.cover_count.assign(m, 0);
-  for (const Bitset& col : problem.columns) {
-    const auto& words = col.words();
-    for (size_t w = 0; w < words.size(); ++w) {
-      uint64_t bits = words[w];
-      while (bits) {
-        const size_t e = w * 64 + static_cast<size_t>(std::countr_zero(bits));
-        bits &= bits - 1;
-        if (d.cover_count[e] < std::numeric_limits<int>::max()) ++d.cover_count[e];
-      }
-    }
-  }
+  for (const Bitset& col : problem.columns)
+    ForEachElement(col, [&](size_t e) {
+      if (d.cover_count[e] < std::numeric_limits<int>::max()) ++d.cover_count[e];
+    });
   d.demand.assign(m, 0);
   d.active = Bitset(m);
   const bool all = problem.required.size() == 0;
@@ -1001,222 +986,282 @@ RowIlpResult SolveRowIlp(const SetCoverProblem& problem, const std::vector<int>&
 
 }  // namespace detail
 
-SetCoverResult SolveSetCover(const SetCoverProblem& problem,
-                             const SetCoverOptions& options_in, const StopToken* stop,
-                             const ProgressSink& progress, const CoverSink& on_cover) {
-  const auto t0 = Clock::now();
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(options_in.time_limit_s));
-  auto remaining = [&] {
-    return std::chrono::duration<double>(deadline - Clock::now()).count();
-  };
-  const CoverDemand d = ComputeDemand(problem);
-  SetCoverResult r;
-  r.uncoverable = d.uncoverable;
-  r.short_of_k = d.short_of_k;
-  r.trivial_lower_bound = TrivialBound(problem, d);
-  r.lower_bound = r.trivial_lower_bound;
-  SetCoverOptions options = options_in;
-  auto report = [&](const char* phase) {
-    if (!progress) return;
+namespace {
+
+// One SolveSetCover call: its clock, the demand, the result so far (best cover,
+// bound) and the row set of the lazy ILP.
+class CoverSolver {
+ public:
+  CoverSolver(const SetCoverProblem& problem, const SetCoverOptions& options,
+              const StopToken* stop, const ProgressSink& progress,
+              const CoverSink& on_cover)
+      : problem_(problem),
+        options_(options),
+        stop_(stop),
+        progress_(progress),
+        on_cover_(on_cover),
+        t0_(Clock::now()),
+        deadline_(t0_ + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(options.time_limit_s))),
+        d_(ComputeDemand(problem)),
+        in_rows_(problem.num_elements, 0) {
+    r_.uncoverable = d_.uncoverable;
+    r_.short_of_k = d_.short_of_k;
+    r_.trivial_lower_bound = TrivialBound(problem, d_);
+    r_.lower_bound = r_.trivial_lower_bound;
+  }
+
+  SetCoverResult Solve() {
+    r_.chosen = GreedyComplete(problem_, d_.demand, {});
+    if (r_.chosen.empty() && d_.active.any())
+      return Finish(SetCoverResult::Status::kNoColumns);
+    r_.count = r_.greedy_count = static_cast<int>(r_.chosen.size());
+    if (on_cover_ && !r_.chosen.empty()) on_cover_(r_.chosen);
+    Report("greedy");
+    if (BoundMet()) return Finish(SetCoverResult::Status::kOptimal);
+    const std::vector<size_t> hard_seed =
+        options_.local_search ? ReduceAndRepair() : std::vector<size_t>{};
+    if (BoundMet()) return Finish(SetCoverResult::Status::kOptimal);
+    if (!options_.exact)
+      return Finish(StopRequested(stop_) ? SetCoverResult::Status::kStopped
+                                         : SetCoverResult::Status::kFeasible);
+    SeedRows(hard_seed);
+    return Finish(GenerateRows() ? SetCoverResult::Status::kStopped
+                                 : SetCoverResult::Status::kFeasible);
+  }
+
+ private:
+  double Remaining() const {
+    return std::chrono::duration<double>(deadline_ - Clock::now()).count();
+  }
+  bool BoundMet() const { return r_.lower_bound >= static_cast<int>(r_.chosen.size()); }
+
+  void Report(const char* phase) const {
+    if (!progress_) return;
     Progress p;
     p.phase = phase;
-    p.cameras = static_cast<int>(r.chosen.size());
-    p.lower_bound = r.lower_bound;
-    p.elapsed_s = SecondsSince(t0);
-    progress(p);
-  };
-  std::vector<size_t> rows;
-  auto finish = [&](SetCoverResult::Status status) {
-    r.final_rows = rows;
-    r.count = static_cast<int>(r.chosen.size());
-    if (r.lower_bound >= r.count && status != SetCoverResult::Status::kNoColumns)
-      status = SetCoverResult::Status::kOptimal;
-    r.status = status;
-    r.seconds = SecondsSince(t0);
-    return r;
-  };
-  auto accept = [&](std::vector<int> cover) {
-    if (cover.size() < r.chosen.size()) {
-      std::sort(cover.begin(), cover.end());
-      r.chosen = std::move(cover);
-      if (on_cover) on_cover(r.chosen);
-    }
-  };
-  auto local_search = [&](std::vector<int> start, uint64_t salt) {
-    detail::LocalSearchOptions lo;
-    lo.seed = options.seed * 0x9E3779B97F4A7C15ull + salt;
-    lo.max_iterations = options.local_search_iterations;
-    lo.max_work = options.local_search_work;
-    lo.time_limit_s = std::max(0.0, std::min(options.local_search_time_s, remaining()));
-    return detail::SwapLocalSearch(problem, d.demand, std::move(start), lo, stop);
-  };
+    p.cameras = static_cast<int>(r_.chosen.size());
+    p.lower_bound = r_.lower_bound;
+    p.elapsed_s = SecondsSince(t0_);
+    progress_(p);
+  }
 
-  r.chosen = GreedyComplete(problem, d.demand, {});
-  if (r.chosen.empty() && d.active.any())
-    return finish(SetCoverResult::Status::kNoColumns);
-  r.count = r.greedy_count = static_cast<int>(r.chosen.size());
-  if (on_cover && !r.chosen.empty()) on_cover(r.chosen);
-  report("greedy");
-  if (r.lower_bound >= r.count) return finish(SetCoverResult::Status::kOptimal);
+  SetCoverResult Finish(SetCoverResult::Status status) {
+    r_.final_rows = rows_;
+    r_.count = static_cast<int>(r_.chosen.size());
+    if (r_.lower_bound >= r_.count && status != SetCoverResult::Status::kNoColumns)
+      status = SetCoverResult::Status::kOptimal;
+    r_.status = status;
+    r_.seconds = SecondsSince(t0_);
+    return r_;
+  }
+
+  // Keeps `cover` (a full cover) when it is smaller than the best so far.
+  void Accept(std::vector<int> cover) {
+    if (cover.size() < r_.chosen.size()) {
+      std::sort(cover.begin(), cover.end());
+      r_.chosen = std::move(cover);
+      if (on_cover_) on_cover_(r_.chosen);
+    }
+  }
+
+  detail::LocalSearchResult LocalSearch(std::vector<int> start, uint64_t salt) const {
+    detail::LocalSearchOptions lo;
+    lo.seed = options_.seed * 0x9E3779B97F4A7C15ull + salt;
+    lo.max_iterations = options_.local_search_iterations;
+    lo.max_work = options_.local_search_work;
+    lo.time_limit_s = std::max(0.0, std::min(options_.local_search_time_s, Remaining()));
+    return detail::SwapLocalSearch(problem_, d_.demand, std::move(start), lo, stop_);
+  }
 
   // Reduce and repair: drop the column whose loss leaves the fewest elements
   // short, then let the swap search make the smaller set a cover again. When it
-  // fails, the elements its best attempt misses are hard rows for the ILP.
-  std::vector<size_t> hard_seed;
-  if (options.local_search) {
-    const std::vector<Bitset> level = DemandLevels(problem.num_elements, d.demand);
+  // fails, the elements its best attempt misses are hard rows for the ILP
+  // (returned).
+  std::vector<size_t> ReduceAndRepair() {
+    const std::vector<Bitset> level = DemandLevels(problem_.num_elements, d_.demand);
     std::vector<Bitset> g;
     Bitset mask;
-    while (static_cast<int>(r.chosen.size()) > std::max(1, r.lower_bound) &&
-           !StopRequested(stop) && remaining() > 0.0) {
+    while (static_cast<int>(r_.chosen.size()) > std::max(1, r_.lower_bound) &&
+           !StopRequested(stop_) && Remaining() > 0.0) {
       size_t best_short = std::numeric_limits<size_t>::max();
       int drop = 0;
-      for (size_t i = 0; i < r.chosen.size(); ++i) {
+      for (size_t i = 0; i < r_.chosen.size(); ++i) {
         const size_t c =
-            ShortMask(problem, level, r.chosen, static_cast<int>(i), &mask, &g);
+            ShortMask(problem_, level, r_.chosen, static_cast<int>(i), &mask, &g);
         if (c < best_short) {
           best_short = c;
           drop = static_cast<int>(i);
         }
       }
-      std::vector<int> start = r.chosen;
+      std::vector<int> start = r_.chosen;
       start.erase(start.begin() + drop);
-      const detail::LocalSearchResult ls = local_search(start, r.chosen.size());
-      if (ls.unmet != 0) {
-        hard_seed = UnmetElements(problem, d.demand, ls.chosen);
-        break;
-      }
-      accept(ls.chosen);
-      report("greedy");
+      const detail::LocalSearchResult ls = LocalSearch(start, r_.chosen.size());
+      if (ls.unmet != 0) return UnmetElements(problem_, d_.demand, ls.chosen);
+      Accept(ls.chosen);
+      Report("greedy");
     }
+    return {};
   }
-  if (r.lower_bound >= static_cast<int>(r.chosen.size()))
-    return finish(SetCoverResult::Status::kOptimal);
-  if (!options.exact)
-    return finish(StopRequested(stop) ? SetCoverResult::Status::kStopped
-                                      : SetCoverResult::Status::kFeasible);
 
-  // Rows of the first ILP: the hardest elements (fewest covering columns) and a
-  // seeded sample of the rest.
-  std::vector<size_t> active = d.active.Indices();
-  std::vector<size_t> by_hardness = active;
-  std::stable_sort(by_hardness.begin(), by_hardness.end(), [&](size_t a, size_t b) {
-    return d.cover_count[a] < d.cover_count[b];
-  });
-  std::vector<char> in_rows(problem.num_elements, 0);
-  auto add_row = [&](size_t e) {
-    if (in_rows[e]) return false;
-    in_rows[e] = 1;
-    rows.push_back(e);
+  bool AddRow(size_t e) {
+    if (in_rows_[e]) return false;
+    in_rows_[e] = 1;
+    rows_.push_back(e);
     return true;
-  };
-  for (size_t e : options.row_hint)
-    if (e < problem.num_elements && d.active.Test(e)) add_row(e);
-  std::stable_sort(hard_seed.begin(), hard_seed.end(), [&](size_t a, size_t b) {
-    return d.cover_count[a] < d.cover_count[b];
-  });
-  for (size_t i = 0; i < hard_seed.size() && rows.size() < options.initial_rows / 2; ++i)
-    add_row(hard_seed[i]);
-  for (size_t i = 0;
-       i < by_hardness.size() && rows.size() < (options.initial_rows + 1) / 2; ++i)
-    add_row(by_hardness[i]);
-  {
-    std::mt19937_64 rng(options.seed);
+  }
+
+  // Hardest (fewest covering columns) first, stable.
+  void ByHardness(std::vector<size_t>* v) const {
+    std::stable_sort(v->begin(), v->end(), [&](size_t a, size_t b) {
+      return d_.cover_count[a] < d_.cover_count[b];
+    });
+  }
+
+  // Rows of the first ILP: the hint, the hardest elements (the repair's misses
+  // first, fewest covering columns) and a seeded sample of the rest.
+  void SeedRows(std::vector<size_t> hard_seed) {
+    active_ = d_.active.Indices();
+    std::vector<size_t> by_hardness = active_;
+    ByHardness(&by_hardness);
+    for (size_t e : options_.row_hint)
+      if (e < problem_.num_elements && d_.active.Test(e)) AddRow(e);
+    ByHardness(&hard_seed);
+    for (size_t i = 0; i < hard_seed.size() && rows_.size() < options_.initial_rows / 2;
+         ++i)
+      AddRow(hard_seed[i]);
+    for (size_t i = 0;
+         i < by_hardness.size() && rows_.size() < (options_.initial_rows + 1) / 2; ++i)
+      AddRow(by_hardness[i]);
+    std::mt19937_64 rng(options_.seed);
     std::vector<size_t> rest;
-    for (size_t e : active)
-      if (!in_rows[e]) rest.push_back(e);
-    const size_t want = std::min(
-        rest.size(), options.initial_rows - std::min(options.initial_rows, rows.size()));
+    for (size_t e : active_)
+      if (!in_rows_[e]) rest.push_back(e);
+    const size_t want =
+        std::min(rest.size(),
+                 options_.initial_rows - std::min(options_.initial_rows, rows_.size()));
     for (size_t i = 0; i < want; ++i) {  // partial Fisher-Yates, deterministic
       const size_t pick = i + static_cast<size_t>(rng() % (rest.size() - i));
       std::swap(rest[i], rest[pick]);
-      add_row(rest[i]);
+      AddRow(rest[i]);
     }
+    std::sort(rows_.begin(), rows_.end());
   }
-  std::sort(rows.begin(), rows.end());
-  auto by_hard = [&](std::vector<size_t>& v) {
-    std::stable_sort(v.begin(), v.end(), [&](size_t a, size_t b) {
-      return d.cover_count[a] < d.cover_count[b];
-    });
-  };
 
-  bool stopped = false;
-  for (int round = 0; round < options.max_rounds; ++round) {
-    if (StopRequested(stop)) {
-      stopped = true;
-      break;
-    }
-    const double budget = remaining();
-    if (budget <= 0.0) {
-      r.time_limited = true;
-      break;
-    }
-    const detail::RowIlpResult ilp = detail::SolveRowIlp(
-        problem, d.demand, rows, r.chosen, budget,
-        options.seed + static_cast<uint64_t>(round), options.lp_only, stop);
-    ++r.rounds;
-    r.rows_used = rows.size();
-    r.lower_bound = std::max(r.lower_bound, CeilBound(ilp.bound));
-    if (!ilp.optimal) r.time_limited = !StopRequested(stop);
-    if (StopRequested(stop)) stopped = true;
-    report(options.lp_only ? "lp" : "ilp");
-    if (r.lower_bound >= static_cast<int>(r.chosen.size()) || !ilp.solved) break;
-    if (options.stop_at_lower_bound > 0 && r.lower_bound >= options.stop_at_lower_bound)
-      break;
+  // The LP solution (class representatives) checked on every row: rows it
+  // leaves short go into the next LP; none short = the full LP optimum.
+  // Returns the rows added.
+  size_t AddShortLpRows(const detail::RowIlpResult& ilp) {
+    std::vector<double> cover(problem_.num_elements, 0.0);
+    for (const auto& [j, value] : ilp.fractional)
+      for (size_t e : problem_.columns[j].Indices()) cover[e] += value;
+    std::vector<size_t> short_rows;
+    for (size_t e : active_)
+      if (cover[e] < d_.demand[e] - 1e-7 && !in_rows_[e]) short_rows.push_back(e);
+    ByHardness(&short_rows);
     size_t added = 0;
-    if (options.lp_only) {
-      // The LP solution (class representatives) checked on every row: rows it
-      // leaves short go into the next LP; none short = the full LP optimum.
-      std::vector<double> cover(problem.num_elements, 0.0);
-      for (const auto& [j, value] : ilp.fractional)
-        for (size_t e : problem.columns[j].Indices()) cover[e] += value;
-      std::vector<size_t> short_rows;
-      for (size_t e : active)
-        if (cover[e] < d.demand[e] - 1e-7 && !in_rows[e]) short_rows.push_back(e);
-      by_hard(short_rows);
-      for (size_t i = 0; i < short_rows.size() && added < options.rows_per_round; ++i)
-        added += add_row(short_rows[i]);
-    } else {
-      std::vector<size_t> unmet = UnmetElements(problem, d.demand, ilp.chosen);
-      if (unmet.empty()) {
-        accept(ilp.chosen);
-        report("ilp");
-        break;  // covers every row: optimal if the ILP was (else time-limited)
-      }
-      // The swap search from the ILP's solution, padded to one column less than
-      // the best cover: a cover of that size improves the upper bound (and
-      // proves the bound tight when it meets it); otherwise the elements it
-      // still misses are the rows the next ILP needs most.
-      std::vector<size_t> hard_rows;
-      if (options.local_search && !stopped && r.chosen.size() >= 2) {
-        const std::vector<int> start =
-            ilp.chosen.size() + 1 < r.chosen.size()
-                ? PadGreedy(problem, d.demand, ilp.chosen, r.chosen.size() - 1)
-                : ilp.chosen;
-        const detail::LocalSearchResult ls = local_search(start, 1000 + round);
-        if (ls.unmet == 0) {
-          accept(ls.chosen);
-          report("ilp");
-          if (r.lower_bound >= static_cast<int>(r.chosen.size())) break;
-        } else {
-          hard_rows = UnmetElements(problem, d.demand, ls.chosen);
-        }
-      }
-      if (!ilp.optimal || stopped) break;
-      by_hard(hard_rows);
-      by_hard(unmet);
-      const size_t half = (options.rows_per_round + 1) / 2;
-      for (size_t i = 0; i < hard_rows.size() && added < half; ++i)
-        added += add_row(hard_rows[i]);
-      for (size_t i = 0; i < unmet.size() && added < options.rows_per_round; ++i)
-        added += add_row(unmet[i]);
-    }
-    if (added == 0) break;  // nothing new to learn (cannot happen for a full ILP)
-    std::sort(rows.begin(), rows.end());
+    for (size_t i = 0; i < short_rows.size() && added < options_.rows_per_round; ++i)
+      added += AddRow(short_rows[i]);
+    return added;
   }
-  return finish(stopped ? SetCoverResult::Status::kStopped
-                        : SetCoverResult::Status::kFeasible);
+
+  // After an ILP round: keeps its solution when it covers every row (nullopt:
+  // done); else runs the swap search from it, padded to one column less than
+  // the best cover (a cover of that size improves the upper bound, and proves
+  // the bound tight when it meets it); otherwise the elements the search still
+  // misses and the ILP's misses are the rows the next ILP needs most. Returns
+  // the rows added, or nullopt when row generation is over.
+  std::optional<size_t> AddUnmetIlpRows(const detail::RowIlpResult& ilp, int round,
+                                        bool stopped) {
+    std::vector<size_t> unmet = UnmetElements(problem_, d_.demand, ilp.chosen);
+    if (unmet.empty()) {
+      Accept(ilp.chosen);
+      Report("ilp");
+      return std::nullopt;  // covers every row: optimal if the ILP was (else
+                            // time-limited)
+    }
+    std::vector<size_t> hard_rows;
+    if (options_.local_search && !stopped && r_.chosen.size() >= 2) {
+      const std::vector<int> start =
+          ilp.chosen.size() + 1 < r_.chosen.size()
+              ? PadGreedy(problem_, d_.demand, ilp.chosen, r_.chosen.size() - 1)
+              : ilp.chosen;
+      const detail::LocalSearchResult ls = LocalSearch(start, 1000 + round);
+      if (ls.unmet == 0) {
+        Accept(ls.chosen);
+        Report("ilp");
+        if (BoundMet()) return std::nullopt;
+      } else {
+        hard_rows = UnmetElements(problem_, d_.demand, ls.chosen);
+      }
+    }
+    if (!ilp.optimal || stopped) return std::nullopt;
+    ByHardness(&hard_rows);
+    ByHardness(&unmet);
+    const size_t half = (options_.rows_per_round + 1) / 2;
+    size_t added = 0;
+    for (size_t i = 0; i < hard_rows.size() && added < half; ++i)
+      added += AddRow(hard_rows[i]);
+    for (size_t i = 0; i < unmet.size() && added < options_.rows_per_round; ++i)
+      added += AddRow(unmet[i]);
+    return added;
+  }
+
+  // The lazy-row ILP (or LP) rounds; true when a stop request ended them.
+  bool GenerateRows() {
+    bool stopped = false;
+    for (int round = 0; round < options_.max_rounds; ++round) {
+      if (StopRequested(stop_)) {
+        stopped = true;
+        break;
+      }
+      const double budget = Remaining();
+      if (budget <= 0.0) {
+        r_.time_limited = true;
+        break;
+      }
+      const detail::RowIlpResult ilp = detail::SolveRowIlp(
+          problem_, d_.demand, rows_, r_.chosen, budget,
+          options_.seed + static_cast<uint64_t>(round), options_.lp_only, stop_);
+      ++r_.rounds;
+      r_.rows_used = rows_.size();
+      r_.lower_bound = std::max(r_.lower_bound, CeilBound(ilp.bound));
+      if (!ilp.optimal) r_.time_limited = !StopRequested(stop_);
+      if (StopRequested(stop_)) stopped = true;
+      Report(options_.lp_only ? "lp" : "ilp");
+      if (BoundMet() || !ilp.solved) break;
+      if (options_.stop_at_lower_bound > 0 &&
+          r_.lower_bound >= options_.stop_at_lower_bound)
+        break;
+      const std::optional<size_t> added =
+          options_.lp_only ? AddShortLpRows(ilp) : AddUnmetIlpRows(ilp, round, stopped);
+      // None added: nothing new to learn (cannot happen for a full ILP).
+      if (!added || *added == 0) break;
+      std::sort(rows_.begin(), rows_.end());
+    }
+    return stopped;
+  }
+
+  const SetCoverProblem& problem_;
+  const SetCoverOptions& options_;
+  const StopToken* stop_;
+  const ProgressSink& progress_;
+  const CoverSink& on_cover_;
+  const Clock::time_point t0_;
+  const Clock::time_point deadline_;
+  const CoverDemand d_;
+  SetCoverResult r_;
+  std::vector<size_t> active_;  // elements with demand (SeedRows)
+  std::vector<size_t> rows_;    // the ILP's rows
+  std::vector<char> in_rows_;   // per element: in rows_
+};
+
+}  // namespace
+
+SetCoverResult SolveSetCover(const SetCoverProblem& problem,
+                             const SetCoverOptions& options, const StopToken* stop,
+                             const ProgressSink& progress, const CoverSink& on_cover) {
+  return CoverSolver(problem, options, stop, progress, on_cover).Solve();
 }
 
 }  // namespace vantage::planning
