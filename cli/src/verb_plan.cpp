@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "progress.hpp"
@@ -30,32 +31,46 @@ namespace vantage::cli {
 namespace {
 
 using geometry::DegToRad;
+using geometry::RadToDeg;
+
+// The library's defaults: the arguments start from them and the help text
+// prints them (--seed: PaperOptions has the same default).
+const planning::SetCoverPlanOptions kDefaults;
+
+const char* FaceTestName(coverage::FaceFovTest test) {
+  return test == coverage::FaceFovTest::kHorizontal ? "horizontal" : "3d";
+}
+const char* ObjectiveName(planning::RefineOptions::Objective objective) {
+  return objective == planning::RefineOptions::Objective::kMinMargin ? "margin" : "sum-n";
+}
 
 struct PlanArgs {
   std::string scene_path;
   std::string output;
   std::string method = "setcover";
-  uint64_t seed = 1;
+  uint64_t seed = kDefaults.seed;
   double time_limit_s = 0.0;  // 0 = none
-  double s_step_m = 0.1;
-  double pitch_step_deg = 5.0;
-  double yaw_step_deg = 5.0;
+  double s_step_m = kDefaults.grid.s_step_m;
+  // Angles in degrees; the grid's are set only when given (so the default is
+  // the library's value exactly, not a round trip through degrees).
+  std::optional<double> pitch_step_deg;
+  std::optional<double> yaw_step_deg;
   bool face = false;
-  double face_step_deg = 0.0;  // 0 = the scene's
-  double face_goal_distance_m = 1.5;
-  std::string face_test = "3d";
-  int k = 0;
+  double face_step_deg = RadToDeg(kDefaults.face_direction_step_rad);  // 0 = the scene's
+  double face_goal_distance_m = kDefaults.face_goal_distance_m;
+  std::string face_test = FaceTestName(kDefaults.face_test);
+  int k = kDefaults.k;
   std::string log_path;
   bool json = false;
-  bool no_refine = false;
-  std::string objective = "sum-n";
-  bool no_bound = false;
-  double ilp_time_limit_s = 60.0;
-  double bound_time_limit_s = 3.0;
-  double bound_s_step_m = 0.0;  // 0 = the grid's steps
-  double bound_pitch_step_deg = 0.0;
-  double bound_yaw_step_deg = 0.0;
-  int threads = 0;
+  bool no_refine = !kDefaults.refine;
+  std::string objective = ObjectiveName(kDefaults.refine_options.objective);
+  bool no_bound = !kDefaults.continuous_bound;
+  double ilp_time_limit_s = kDefaults.ilp_time_limit_s;
+  double bound_time_limit_s = kDefaults.bound_time_limit_s;
+  double bound_s_step_m = kDefaults.cells.s_step_m;  // 0 = the grid's steps
+  double bound_pitch_step_deg = RadToDeg(kDefaults.cells.pitch_step_rad);
+  double bound_yaw_step_deg = RadToDeg(kDefaults.cells.yaw_step_rad);
+  int threads = kDefaults.threads;
   std::string memory_limit;  // empty = planning::DefaultMemoryLimitBytes()
   bool progress = false;     // force the progress line even when not a terminal
   bool no_progress = false;
@@ -256,8 +271,8 @@ int RunPlan(const PlanArgs& a) {
   } else {
     planning::SetCoverPlanOptions o;
     o.grid.s_step_m = a.s_step_m;
-    o.grid.pitch_step_rad = DegToRad(a.pitch_step_deg);
-    o.grid.yaw_step_rad = DegToRad(a.yaw_step_deg);
+    if (a.pitch_step_deg) o.grid.pitch_step_rad = DegToRad(*a.pitch_step_deg);
+    if (a.yaw_step_deg) o.grid.yaw_step_rad = DegToRad(*a.yaw_step_deg);
     if (a.face) o.face = true;
     o.face_direction_step_rad = DegToRad(a.face_step_deg);
     o.face_goal_distance_m = a.face_goal_distance_m;
@@ -272,8 +287,9 @@ int RunPlan(const PlanArgs& a) {
     o.cells.yaw_step_rad = DegToRad(a.bound_yaw_step_deg);
     o.continuous_bound = !a.no_bound;
     o.refine = !a.no_refine;
-    if (a.objective == "margin")
-      o.refine_options.objective = planning::RefineOptions::Objective::kMinMargin;
+    o.refine_options.objective = a.objective == "margin"
+                                     ? planning::RefineOptions::Objective::kMinMargin
+                                     : planning::RefineOptions::Objective::kSumN;
     o.threads = a.threads;
     o.memory_limit_bytes = a.memory_limit.empty() ? planning::DefaultMemoryLimitBytes()
                                                   : ParseMemorySize(a.memory_limit);
@@ -295,24 +311,24 @@ int RunPlan(const PlanArgs& a) {
   }
   line.Finish();
 
+  const auto print = [&] {
+    if (a.json)
+      PrintJson(summary, a, face);
+    else
+      PrintText(summary, a, face);
+  };
   // Only a layout that has cameras is written (a stop before the first complete
   // cover leaves the old file alone).
   if (summary.layout.cameras.empty() && summary.elements > 0 &&
       summary.uncoverable < summary.elements) {
     std::cerr << "vantage plan: no layout found (" << planning::ToString(summary.status)
               << "); nothing written\n";
-    if (a.json)
-      PrintJson(summary, a, face);
-    else
-      PrintText(summary, a, face);
+    print();
     return kExitNotMet;
   }
   summary.layout.scene = SceneRelativeToLayout(a.scene_path, a.output);
   layout::SaveLayout(summary.layout, a.output);
-  if (a.json)
-    PrintJson(summary, a, face);
-  else
-    PrintText(summary, a, face);
+  print();
   return summary.uncovered == 0 && summary.uncoverable == 0 ? kExitOk : kExitNotMet;
 }
 
@@ -330,14 +346,21 @@ Verb AddPlanVerb(CLI::App& app) {
   cmd->add_option("--method", a->method,
                   "setcover (candidate grid + exact ILP + bounds, default) or paper (the "
                   "paper's incremental PSO)");
-  cmd->add_option("--seed", a->seed, "seed of every stochastic step (default 1)");
+  cmd->add_option("--seed", a->seed, "seed of every stochastic step")
+      ->capture_default_str();
   cmd->add_option("--time-limit", a->time_limit_s,
                   "stop after S seconds and keep the best complete layout (0 = none)");
-  cmd->add_option("--s-step", a->s_step_m, "candidate grid step along the rails, m (0.1)")
+  cmd->add_option(
+         "--s-step", a->s_step_m,
+         Format("candidate grid step along the rails, m (%g)", kDefaults.grid.s_step_m))
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--pitch-step", a->pitch_step_deg, "candidate pitch step, deg (5)")
+  cmd->add_option("--pitch-step", a->pitch_step_deg,
+                  Format("candidate pitch step, deg (%g)",
+                         RadToDeg(kDefaults.grid.pitch_step_rad)))
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--yaw-step", a->yaw_step_deg, "candidate yaw step, deg (5)")
+  cmd->add_option(
+         "--yaw-step", a->yaw_step_deg,
+         Format("candidate yaw step, deg (%g)", RadToDeg(kDefaults.grid.yaw_step_rad)))
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--face", a->face,
                 "face coverage: every (point, direction) pair (paper eqs. 6-8)");
@@ -345,12 +368,14 @@ Verb AddPlanVerb(CLI::App& app) {
                   "face direction step, deg (default: the scene's)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--face-goal-distance", a->face_goal_distance_m,
-                  "face mode: only directions whose quadrotor goal this far ahead of the "
-                  "face stays over the ROI, m (1.5, the paper's; 0 = every direction)")
+                  Format("face mode: only directions whose quadrotor goal this far ahead "
+                         "of the face stays over the ROI, m (%g, the paper's; 0 = every "
+                         "direction)",
+                         kDefaults.face_goal_distance_m))
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option(
-      "--face-test", a->face_test,
-      "3d (face inside the 3-D FOV, default) or horizontal (the paper's test)");
+  cmd->add_option("--face-test", a->face_test,
+                  "3d (face inside the 3-D FOV) or horizontal (the paper's test)")
+      ->capture_default_str();
   cmd->add_option("--k", a->k, "required coverage (default: the scene's requirements.k)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--log", a->log_path, "write progress events as JSON lines to FILE")
@@ -358,18 +383,22 @@ Verb AddPlanVerb(CLI::App& app) {
   cmd->add_flag("--json", a->json, "print the summary as JSON");
   cmd->add_flag("--no-refine", a->no_refine, "skip the continuous refinement");
   cmd->add_option("--objective", a->objective,
-                  "what the refinement maximises: sum-n (cameras per point, default) or "
-                  "margin (the smallest margin inside the reduced FOV: extra mounting "
-                  "error the layout tolerates)")
-      ->check(CLI::IsMember({"sum-n", "margin"}));
+                  "what the refinement maximises: sum-n (cameras per point) or margin "
+                  "(the smallest margin inside the reduced FOV: extra mounting error the "
+                  "layout tolerates)")
+      ->check(CLI::IsMember({"sum-n", "margin"}))
+      ->capture_default_str();
   cmd->add_flag("--no-bound", a->no_bound, "skip the continuous lower bound");
-  cmd->add_option("--ilp-time-limit", a->ilp_time_limit_s,
-                  "budget of the grid selection (local search, ILP and its bound), s "
-                  "(60); it stops earlier when the count meets the bound or stops "
-                  "improving")
+  cmd->add_option(
+         "--ilp-time-limit", a->ilp_time_limit_s,
+         Format("budget of the grid selection (local search, ILP and its bound), "
+                "s (%g); it stops earlier when the count meets the bound or "
+                "stops improving",
+                kDefaults.ilp_time_limit_s))
       ->check(CLI::PositiveNumber);
   cmd->add_option("--bound-time-limit", a->bound_time_limit_s,
-                  "budget of the continuous bound's ILP, s (3)")
+                  Format("budget of the continuous bound's ILP, s (%g)",
+                         kDefaults.bound_time_limit_s))
       ->check(CLI::PositiveNumber);
   cmd->add_option("--bound-s-step", a->bound_s_step_m,
                   "state cells of the continuous bound: s step, m (default: --s-step)")

@@ -18,15 +18,16 @@
 #include "vantage/geometry/pose.hpp"
 #include "vantage/geometry/rail.hpp"
 #include "vantage/geometry/scene.hpp"
+#include "vantage/geometry/units.hpp"
 #include "vantage/planning/planner.hpp"
 
 namespace vantage::planning {
 
 struct CandidateGridOptions {
-  double s_step_m = 0.1;                 // m along each rail
-  double pitch_step_rad = 0.0872664626;  // 5 deg
-  double yaw_step_rad = 0.0872664626;    // 5 deg
-  bool include_vertices = true;          // add s at every interior rail vertex
+  double s_step_m = 0.1;  // m along each rail
+  double pitch_step_rad = geometry::DegToRad(5.0);
+  double yaw_step_rad = geometry::DegToRad(5.0);
+  bool include_vertices = true;  // add s at every interior rail vertex
   // Only one pitch (the middle of the bounds): for tests where pitch does not
   // matter (the paper's horizontal face test).
   bool single_pitch = false;
