@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "../coverage/test_scenes.hpp"
 #include "vantage/coverage/coverage.hpp"
 #include "vantage/geometry/units.hpp"
 
@@ -14,17 +15,7 @@ namespace {
 using namespace vantage;
 using geometry::DegToRad;
 
-// Paper 001 eq. 5.
-geometry::FovLimits PaperReducedFov() {
-  geometry::FovLimits f;
-  f.x_min = 0.49;
-  f.x_max = 4.37;
-  f.tan_half_h = std::tan(DegToRad(25.0));
-  f.tan_half_v = std::tan(DegToRad(18.0));
-  f.margin_y = 0.03;
-  f.margin_z = 0.03;
-  return f;
-}
+using coverage::testing::PaperReducedFov;  // paper 001 eq. 5
 
 // The seed lab ROI; `with_room` adds furniture (a pillar, a cabinet, a table, a
 // shelf, a screen: 60 triangles) inside the ROI volume so rays are blocked.

@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "../coverage/test_scenes.hpp"
 #include "vantage/coverage/roi.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/units.hpp"
@@ -21,18 +22,8 @@ namespace {
 
 using namespace vantage::layout;  // the layout data every module exchanges
 
+using coverage::testing::PaperReducedFov;
 using geometry::DegToRad;
-
-geometry::FovLimits PaperReducedFov() {
-  geometry::FovLimits f;
-  f.x_min = 0.49;
-  f.x_max = 4.37;
-  f.tan_half_h = std::tan(DegToRad(25.0));
-  f.tan_half_v = std::tan(DegToRad(18.0));
-  f.margin_y = 0.03;
-  f.margin_z = 0.03;
-  return f;
-}
 
 // A 3 m long, 0.3 m wide strip (31 x 4 columns, 3 heights).
 geometry::Scene StripScene() {
