@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <numbers>
 
@@ -129,6 +130,26 @@ Pose QuadrotorAt(const Eigen::Vector3d& p, double yaw = 0.3) {
   return pose;
 }
 
+// A scene of the quadrotor alone at `p` (yaw as QuadrotorAt).
+std::function<DynamicScene(double)> QuadrotorOnly(const Eigen::Vector3d& p,
+                                                  double yaw = 0.3) {
+  return [p, yaw](double) {
+    DynamicScene s;
+    AddQuadrotor(QuadrotorAt(p, yaw), {}, 0, &s);
+    return s;
+  };
+}
+
+// A scene of one cube of side `side` centred at `p` (yaw as QuadrotorAt).
+std::function<DynamicScene(double)> CubeOnly(const Eigen::Vector3d& p, double side,
+                                             double yaw = 0.3) {
+  return [p, side, yaw](double) {
+    DynamicScene s;
+    AddBox(QuadrotorAt(p, yaw), Eigen::Vector3d::Constant(side / 2), "box", &s);
+    return s;
+  };
+}
+
 // In view of the lab camera (pitched 10 deg: 31.5 deg below the horizon at most).
 const Eigen::Vector3d kQuadrotorSpots[] = {
     {1.5, 2.0, 2.2}, {1.0, 1.5, 1.8}, {2.2, 3.0, 2.0}, {1.2, 2.8, 1.6}, {0.8, 2.5, 2.4}};
@@ -147,14 +168,8 @@ TEST_P(QuadrotorAccuracy, DetectedAtTheTruePosition) {
   const double tolerance = noise ? 0.05 : 0.02;
   for (const Eigen::Vector3d& spot : kQuadrotorSpots) {
     for (double yaw : {0.0, 0.7}) {
-      const auto detections = lab.Run(
-          &detector,
-          [&](double) {
-            DynamicScene s;
-            AddQuadrotor(QuadrotorAt(spot, yaw), {}, 0, &s);
-            return s;
-          },
-          noise ? 3 : 1, &frames);
+      const auto detections =
+          lab.Run(&detector, QuadrotorOnly(spot, yaw), noise ? 3 : 1, &frames);
       ASSERT_EQ(detections.size(), 1u) << spot.transpose() << " yaw " << yaw;
       const Detection& d = detections[0];
       EXPECT_EQ(d.kind, ObjectKind::kQuadrotor);
@@ -179,29 +194,15 @@ TEST(QuadrotorDetector, WrongSizedObjectsAreNotQuadrotors) {
   int64_t frames = 0;
   lab.Run(&detector, Empty, 10, &frames);
   for (double side : {0.30, 0.04, 0.16}) {
-    const auto detections = lab.Run(
-        &detector,
-        [&](double) {
-          DynamicScene s;
-          AddBox(QuadrotorAt({1.5, 2.0, 2.0}), Eigen::Vector3d::Constant(side / 2), "box",
-                 &s);
-          return s;
-        },
-        3, &frames);
+    const auto detections =
+        lab.Run(&detector, CubeOnly({1.5, 2.0, 2.0}, side), 3, &frames);
     EXPECT_TRUE(detections.empty()) << side;
     ASSERT_EQ(detector.last_candidates().size(), 1u) << side;  // seen, but rejected
     EXPECT_FALSE(detector.last_candidates()[0].accepted);
   }
   // A 10 cm box seen face-on is the right size.
-  const auto detections = lab.Run(
-      &detector,
-      [&](double) {
-        DynamicScene s;
-        AddBox(QuadrotorAt({1.5, 2.0, 2.0}, 0.0), Eigen::Vector3d::Constant(0.05), "box",
-               &s);
-        return s;
-      },
-      1, &frames);
+  const auto detections =
+      lab.Run(&detector, CubeOnly({1.5, 2.0, 2.0}, 0.1, 0.0), 1, &frames);
   EXPECT_EQ(detections.size(), 1u);
 }
 
@@ -272,23 +273,9 @@ TEST(QuadrotorDetector, ParkedDuringWarmUpThenFlying) {
   QuadrotorDetector detector(options);
   int64_t frames = 0;
   const Eigen::Vector3d parked(1.5, 2.0, 0.02), flying(1.2, 2.0, 2.0);
-  const auto warm = lab.Run(
-      &detector,
-      [&](double) {
-        DynamicScene s;
-        AddQuadrotor(QuadrotorAt(parked), {}, 0, &s);
-        return s;
-      },
-      10, &frames);
+  const auto warm = lab.Run(&detector, QuadrotorOnly(parked), 10, &frames);
   EXPECT_TRUE(warm.empty());
-  const auto detections = lab.Run(
-      &detector,
-      [&](double) {
-        DynamicScene s;
-        AddQuadrotor(QuadrotorAt(flying), {}, 0, &s);
-        return s;
-      },
-      3, &frames);
+  const auto detections = lab.Run(&detector, QuadrotorOnly(flying), 3, &frames);
   ASSERT_EQ(detections.size(), 1u);
   EXPECT_LT((detections[0].position_world - flying).norm(), 0.05);
 }
@@ -304,14 +291,7 @@ TEST(QuadrotorDetector, OutOfViewOrAtTheBorderIsNotDetected) {
   // from (1.5, 0): the border at 2 m ahead is at x = 1.5 - 2 tan(28.5 deg) = 0.41).
   for (const Eigen::Vector3d& spot :
        {Eigen::Vector3d(1.5, -0.3, 2.2), Eigen::Vector3d(0.41, 2.0, 2.2)}) {
-    const auto detections = lab.Run(
-        &detector,
-        [&](double) {
-          DynamicScene s;
-          AddQuadrotor(QuadrotorAt(spot), {}, 0, &s);
-          return s;
-        },
-        1, &frames);
+    const auto detections = lab.Run(&detector, QuadrotorOnly(spot), 1, &frames);
     EXPECT_TRUE(detections.empty()) << spot.transpose();
   }
 }
@@ -359,14 +339,7 @@ void QuadrotorGridTable(int width) {
               uv.y() < 0.08 * k.height || uv.y() > 0.92 * k.height)
             continue;
           ++cases;
-          const auto d = lab.Run(
-              &detector,
-              [&](double) {
-                DynamicScene s;
-                AddQuadrotor(QuadrotorAt(spot, 3.0 * x), {}, 0, &s);
-                return s;
-              },
-              1, &frames);
+          const auto d = lab.Run(&detector, QuadrotorOnly(spot, 3.0 * x), 1, &frames);
           if (d.size() != 1) continue;
           ++found;
           const double e = (d[0].position_world - spot).norm();
