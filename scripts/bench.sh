@@ -229,18 +229,20 @@ def time_v(text, label):
     return None
 
 print(f"{'room':<11} {'ROI points':>10} {'cams':>5} {'grid lb':>7} {'cont lb':>7} "
-      f"{'wall s':>7} {'RSS GiB':>7} {'exit':>4}  note")
+      f"{'wall s':>7} {'RSS GiB':>7} {'est GiB':>7} {'est/RSS':>7} {'exit':>4}  note")
 for room in sys.argv[2:]:
     m = re.search(r"^roi\s+(\d+) points", read(f"{room}.validate.txt"), re.M)
     points = m.group(1) if m else "?"
     cams = grid = cont = "-"
     status = ""
+    estimate = None  # memory_estimate_mib of the --json summary
     try:  # the --json summary; else the layout (a checkpoint, if killed)
         s = json.loads(read(f"{room}.txt"))
         cams = s["cameras"]
         grid = s["lower_bound"] or "-"  # 0: not computed
         cont = s["continuous_lower_bound"] or "-"
         status = s.get("status", "")
+        estimate = s.get("memory_estimate_mib")
     except (ValueError, KeyError):
         try:
             lay = json.loads(read(f"{room}.json"))
@@ -259,6 +261,10 @@ for room in sys.argv[2:]:
             secs = 60 * secs + float(part)
         secs = f"{secs:.1f}"
     rss = time_v(tv, "Maximum resident set size (kbytes)")
+    ratio = "-"
+    if rss and estimate:
+        ratio = f"{estimate * 1024 / int(rss):.2f}"
+    est = f"{estimate / 1024:.2f}" if estimate else "-"
     rss = f"{int(rss) / 2**20:.2f}" if rss else "-"
     rc = read(f"{room}.rc").strip() or "?"
     note = "timed out" if rc in ("124", "137") else ""
@@ -268,7 +274,7 @@ for room in sys.argv[2:]:
     if rc not in ("0", "124", "137") and err:
         note = err[-1][:60]
     print(f"{room:<11} {points:>10} {cams:>5} {grid:>7} {cont:>7} {secs:>7} {rss:>7} "
-          f"{rc:>4}  {note}")
+          f"{est:>7} {ratio:>7} {rc:>4}  {note}")
 PY
 }
 

@@ -584,6 +584,31 @@ RowGenerationResult RowGenerator::Run() {
     }
     break;  // R settled: its best cover is full (or time is up)
   }
+  // Anytime: out of time before any full cover (on huge rooms the first rows
+  // alone can take the budget). The best cover of R is completed greedily on
+  // the points it misses, whose rows join R, until it is full: a layout late
+  // rather than none. A stop request (Ctrl-C) ends this too.
+  for (int pass = 0; !have_full_ && !stop_.stop_requested() && pass < 32; ++pass) {
+    Report("complete");
+    std::vector<uint32_t> missing;
+    std::swap(missing, next);
+    missing.insert(missing.end(), pending_.begin(), pending_.end());
+    pending_.clear();
+    if (missing.empty()) {
+      if (cover.empty() || CheckFull(cover)) break;  // nothing to add: no cover exists
+      std::swap(missing, pending_);
+    }
+    std::sort(missing.begin(), missing.end());
+    missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+    FitMemory(&missing);
+    if (!AddRows(missing)) break;
+    ++result_.rounds;
+    result_.time_limited = true;
+    const SparseCover problem = Problem();
+    result_.nnz = problem.nnz();
+    cover = GreedyCover(problem, cover);
+    Offer(cover);
+  }
   // A proven bound of the final R when the ILP did not give one.
   if (!exact_done && result_.rounds > 0 && reduced.reduced.num_rows > 0 &&
       !stop_.stop_requested() && bounded_rows_ != row_points_.size() &&
@@ -626,9 +651,11 @@ size_t DefaultMemoryLimitBytes() {
 }
 
 size_t SelectionMemory(size_t rows, size_t nnz, size_t columns) {
-  // Blocks + the assembled problem + its transpose (4 B per nonzero each), the
-  // reduction's copy, per-column and per-row state of the local search.
-  return nnz * 4 * 4 + columns * (8 * 3 + 16) + rows * (8 + 4 * 6);
+  // Per nonzero at the reduction's peak: the blocks and the assembled problem
+  // (4 B each), the reduction's copy, transpose and rebuilt output (4 B
+  // each), then the search's transpose and block lists (~2 B): 22 B. Plus the
+  // per-column and per-row state of the local search.
+  return nnz * 22 + columns * (8 * 3 + 16) + rows * (8 + 4 * 6);
 }
 
 RowGenerationResult SelectByRowGeneration(const coverage::CoverageEngine& engine,

@@ -153,6 +153,33 @@ TEST(SelectByRowGeneration, StopsAtOnceWhenStopped) {
   EXPECT_TRUE(r.chosen.empty());
 }
 
+// Anytime: a budget spent before the first round ends still gives a full
+// cover (completed greedily on the points the sampled rows missed), marked
+// time-limited; and the same cover on a rerun (nothing timing-dependent
+// happens once the budget is gone at the first check).
+TEST(SelectByRowGeneration, OutOfTimeStillGivesAFullCover) {
+  CandidateGridOptions grid;
+  grid.s_step_m = 0.3;
+  grid.pitch_step_rad = DegToRad(10);
+  grid.yaw_step_rad = DegToRad(10);
+  const Instance in = MakeInstance(testing::CornerScene(), grid, 1);
+  layout::StopToken stop;
+  RowGenerationOptions o = Quick(1);
+  o.time_limit_s = 1e-9;
+  const RowGenerationResult a = SelectByRowGeneration(in.engine, in.poses, o, stop);
+  ASSERT_TRUE(a.full);
+  EXPECT_TRUE(a.time_limited);
+  EXPECT_FALSE(a.stopped);
+  EXPECT_TRUE(MeetsNeed(in, a.chosen));
+  // No cover is smaller than the exhaustive optimum; the greedy one may be larger.
+  const RowGenerationResult best =
+      SelectByRowGeneration(in.engine, in.poses, Quick(1), stop);
+  ASSERT_TRUE(best.full);
+  EXPECT_GE(a.chosen.size(), static_cast<size_t>(best.lower_bound));
+  const RowGenerationResult b = SelectByRowGeneration(in.engine, in.poses, o, stop);
+  EXPECT_EQ(a.chosen, b.chosen);
+}
+
 TEST(SelectByRowGeneration, MemoryLimitRefusesWithAMessage) {
   const Instance in = MakeInstance(testing::CornerScene(), TinyGrid(), 1);
   layout::StopToken stop;
