@@ -5,6 +5,7 @@ vantage_module(coverage SOURCES
   src/fov.cpp
   src/ray_caster.cpp
   src/tiled_visibility.cpp
+  src/volume.cpp
   src/report.cpp
   src/roi.cpp
 )

@@ -1,6 +1,6 @@
 // `vantage check SCENE LAYOUT`: the coverage of a layout in its scene, as a text
 // table or JSON, optionally with a heat map; exit 0 when every point is
-// k-covered, 1 when not.
+// k-covered (with --volume: every cell certified), 1 when not.
 
 #include <cstdio>
 #include <iostream>
@@ -24,6 +24,7 @@ struct CheckArgs {
   bool json = false;
   int k = 0;  // 0 = the scene's
   bool no_occlusion = false;
+  bool volume = false;
 };
 
 int RunCheck(const CheckArgs& a) {
@@ -36,6 +37,7 @@ int RunCheck(const CheckArgs& a) {
   report::EvaluateOptions options;
   options.k = a.k;
   options.occlusion = !a.no_occlusion;
+  options.volume = a.volume;
   const report::Evaluation evaluation = report::EvaluateLayout(scene, layout, options);
   const report::ReportSource source{a.scene_path, a.layout_path};
 
@@ -52,11 +54,19 @@ int RunCheck(const CheckArgs& a) {
         layout.cameras.size(), r.points, r.uncovered, r.k, r.k_covered, r.min_n, r.mean_n,
         evaluation.occlusion_used ? "on" : "off");
     map.subtitle = subtitle;
+    if (evaluation.volume) {
+      const coverage::VolumeCounts& v = evaluation.volume->cells;
+      std::snprintf(subtitle, sizeof subtitle,
+                    "; volume: %zu cells certified, %zu uncertain (X), %zu uncovered",
+                    v.covered, v.uncertain, v.uncovered);
+      map.subtitle += subtitle;
+      map.uncertain = evaluation.volume->uncertain;
+    }
     report::WriteHeatMap(a.map_path, scene, evaluation.roi, r.n, layout, map);
   }
   std::cout << (a.json ? report::FormatReportJson(evaluation, layout, source)
                        : report::FormatReportText(evaluation, layout, source));
-  return evaluation.all_k_covered() ? kExitOk : kExitNotMet;
+  return evaluation.complete() ? kExitOk : kExitNotMet;
 }
 
 }  // namespace
@@ -82,6 +92,11 @@ Verb AddCheckVerb(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-occlusion", args->no_occlusion,
                 "FOV test only, even when the scene asks for occlusion");
+  cmd->add_flag("--volume", args->volume,
+                "certify the volume, not only the samples: each point's cell (the cube "
+                "of one grid step) covered in full by one camera (docs/coverage.md); "
+                "reports covered, uncertain and uncovered cells and the 2x finer and "
+                "half-cell-shifted grids; exit 0 only when every cell is certified");
   return {cmd, [args] { return RunCheck(*args); }};
 }
 

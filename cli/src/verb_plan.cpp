@@ -17,6 +17,7 @@
 #include "progress.hpp"
 #include "signals.hpp"
 #include "vantage/coverage/engine.hpp"
+#include "vantage/coverage/volume.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
@@ -59,6 +60,7 @@ struct PlanArgs {
   std::string memory_limit;  // empty = planning::DefaultMemoryLimitBytes()
   bool progress = false;     // force the progress line even when not a terminal
   bool no_progress = false;
+  bool volume = false;  // elements are cells certified in full (coverage/volume.hpp)
 };
 
 // "4G", "512M", "1.5GiB", "800k", "123456789" (bytes); "0" = no limit.
@@ -151,7 +153,7 @@ void PrintText(const planning::PlanSummary& s, const PlanArgs& a, bool face) {
 void PrintJson(const planning::PlanSummary& s, const PlanArgs& a, bool face) {
   nlohmann::ordered_json j;
   j["method"] = s.method;
-  j["mode"] = face ? "face" : "points";
+  j["mode"] = face ? "face" : a.volume ? "volume" : "points";
   j["status"] = planning::ToString(s.status);
   j["cameras"] = s.cameras;
   j["lower_bound"] = s.lower_bound;
@@ -225,9 +227,14 @@ int RunPlan(const PlanArgs& a) {
 
   const geometry::Scene scene = geometry::LoadScene(a.scene_path);
   const bool face = a.face || scene.requirements.face.enabled;
+  if (a.volume && face)
+    throw vantage::InputError(a.scene_path, 0, "--volume",
+                              "volume coverage is not for face mode (--face or the "
+                              "scene's requirements.face)");
   coverage::CoverageOptions co;
   co.threads = a.threads;
-  const coverage::CoverageEngine engine = coverage::MakeEngine(scene, co);
+  const coverage::CoverageEngine engine =
+      a.volume ? coverage::MakeVolumeEngine(scene, co) : coverage::MakeEngine(scene, co);
 
   std::unique_ptr<layout::StopToken> stop =
       a.time_limit_s > 0.0
@@ -294,6 +301,10 @@ int RunPlan(const PlanArgs& a) {
     }
   }
   line.Finish();
+  if (a.volume)
+    summary.notes.push_back(
+        "volume: the elements are the points' cells, each covered in full by one "
+        "camera (docs/coverage.md); the margin is beyond each cell's ball");
 
   // Only a layout that has cameras is written (a stop before the first complete
   // cover leaves the old file alone).
@@ -389,6 +400,10 @@ Verb AddPlanVerb(CLI::App& app) {
       ->type_name("SIZE");
   cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--volume", a->volume,
+                "cover the volume, not only the samples: every point's cell (the cube of "
+                "one grid step) covered in full by one camera (docs/coverage.md), as "
+                "`vantage check --volume` certifies it");
   cmd->add_flag("--progress", a->progress,
                 "show the progress line even when not a terminal");
   cmd->add_flag("--no-progress", a->no_progress, "never show the progress line");

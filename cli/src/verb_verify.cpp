@@ -30,6 +30,7 @@ struct VerifyArgs {
   std::optional<double> translation_m;
   bool no_occlusion = false;
   size_t max_regions = 20;
+  bool volume = false;
 };
 
 int RunVerify(const VerifyArgs& a) {
@@ -46,6 +47,7 @@ int RunVerify(const VerifyArgs& a) {
   }
   options.occlusion = !a.no_occlusion;
   options.max_regions = a.max_regions;
+  options.volume = a.volume;
   if (const std::string why = options.validate(); !why.empty())
     throw vantage::InputError("vantage verify", 0, "tolerances", why);
   const report::VerifyReport report = report::Verify(scene, layout, as_built, options);
@@ -81,6 +83,10 @@ Verb AddVerifyVerb(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-occlusion", args->no_occlusion,
                 "coverage by the FOV test only, even when the scene asks for occlusion");
+  cmd->add_flag("--volume", args->volume,
+                "also certify the volume with the as-built poses: each point's cell "
+                "covered in full by one camera (docs/coverage.md); coverage is then "
+                "complete only when every cell is certified with the full FOV");
   cmd->add_option("--max-regions", args->max_regions,
                   "uncovered regions listed (default 20)")
       ->check(CLI::PositiveNumber);

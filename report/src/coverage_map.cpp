@@ -30,6 +30,7 @@ constexpr int kMaxDiscreteLegend = 10;  // more n values: a continuous bar
 
 const Eigen::Vector3d kRed(0.84, 0.09, 0.11);
 const Eigen::Vector3d kOrange(1.0, 0.62, 0.10);
+const Eigen::Vector3d kPurple(0.55, 0.0, 0.65);
 // n >= k ramp: light green -> teal -> dark blue (none of them near red).
 const Eigen::Vector3d kRamp[3] = {
     {0.80, 0.92, 0.62}, {0.25, 0.67, 0.64}, {0.12, 0.19, 0.50}};
@@ -111,6 +112,30 @@ double NiceStep(double extent_m) {
   return 100.0;
 }
 
+// Columns holding an uncertain cell, crossed out (over the fill, so a column
+// whose worst sample is covered still shows that the volume is not proven).
+void DrawUncertain(cairo_t* cr, const Canvas& cv, const coverage::RoiSamples& roi,
+                   const std::vector<uint8_t>& uncertain) {
+  if (uncertain.empty()) return;
+  std::vector<uint16_t> flag(roi.size());
+  for (size_t i = 0; i < roi.size(); ++i) flag[i] = uncertain[i] ? 0 : 1;
+  const ColumnMap map = MinOverHeights(roi, flag);  // 0 = some uncertain cell
+  const double half = 0.5 * map.step_m, inset = 0.15 * map.step_m;
+  SetColour(cr, kPurple);
+  cairo_set_line_width(cr, std::max(1.0, 0.08 * map.step_m * cv.ppm));
+  for (int j = 0; j < map.ny; ++j)
+    for (int i = 0; i < map.nx; ++i) {
+      if (map.at(i, j) != 0) continue;
+      const Eigen::Vector2d c = map.center(i, j);
+      const double d = half - inset;
+      cairo_move_to(cr, cv.u(c.x() - d), cv.v(c.y() - d));
+      cairo_line_to(cr, cv.u(c.x() + d), cv.v(c.y() + d));
+      cairo_move_to(cr, cv.u(c.x() - d), cv.v(c.y() + d));
+      cairo_line_to(cr, cv.u(c.x() + d), cv.v(c.y() - d));
+    }
+  cairo_stroke(cr);
+}
+
 void DrawCells(cairo_t* cr, const Canvas& cv, const coverage::RoiSamples& roi,
                const std::vector<uint16_t>& n, const HeatMapOptions& o, int n_max) {
   if (roi.is_grid()) {
@@ -129,6 +154,7 @@ void DrawCells(cairo_t* cr, const Canvas& cv, const coverage::RoiSamples& roi,
         cairo_fill(cr);
       }
     cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+    DrawUncertain(cr, cv, roi, o.uncertain);
     return;
   }
   // Not a grid: the lowest n per distinct xy, as dots (sorted so lower n is on top).
@@ -343,6 +369,17 @@ void DrawLegend(cairo_t* cr, const Canvas& cv, const HeatMapOptions& o, int n_ma
     swatch(HeatMapColour(1, o.k, n_max),
            (o.k == 2 ? std::string("1") : "1-" + std::to_string(o.k - 1)) +
                "  below k=" + std::to_string(o.k));
+  if (!o.uncertain.empty()) {
+    const double top = y;
+    swatch(Eigen::Vector3d(1.0, 1.0, 1.0), "X  uncertain cell");
+    SetColour(cr, kPurple);
+    cairo_set_line_width(cr, 2.0);
+    cairo_move_to(cr, x + 3.0, top + 3.0);
+    cairo_line_to(cr, x + sw - 3.0, top + sw - 3.0);
+    cairo_move_to(cr, x + 3.0, top + sw - 3.0);
+    cairo_line_to(cr, x + sw - 3.0, top + 3.0);
+    cairo_stroke(cr);
+  }
   const int lo = o.k;
   if (n_max - lo + 1 <= kMaxDiscreteLegend) {
     for (int v = lo; v <= n_max; ++v)
@@ -528,6 +565,10 @@ std::string RenderHeatMap(ImageFormat format, const geometry::Scene& scene,
   if (n.size() != roi.size())
     throw std::invalid_argument("RenderHeatMap: n has " + std::to_string(n.size()) +
                                 " values for " + std::to_string(roi.size()) + " points");
+  if (!options.uncertain.empty() &&
+      (options.uncertain.size() != roi.size() || !roi.is_grid()))
+    throw std::invalid_argument(
+        "RenderHeatMap: uncertain needs one value per point of a grid ROI");
   int n_max = options.n_max;
   if (n_max == 0)
     for (uint16_t v : n) n_max = std::max<int>(n_max, v);

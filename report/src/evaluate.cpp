@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "vantage/coverage/engine.hpp"
+#include "vantage/coverage/volume.hpp"
 
 namespace vantage::report {
 namespace {
@@ -35,6 +36,43 @@ std::vector<size_t> Histogram(const std::vector<uint16_t>& n) {
   return counts;
 }
 
+// The sample rule on the grid of half the step: all its points, and those with
+// odd indices on every axis (the cell corners of the scene's grid).
+void AuditFinerGrid(const geometry::Scene& scene, const layout::Layout& layout,
+                    const coverage::CoverageOptions& options, int k,
+                    VolumeEvaluation* out) {
+  if (scene.roi.octomap_file) return;  // the step is the tree's: no finer grid
+  geometry::Scene fine = scene;
+  fine.roi.step_m = 0.5 * scene.roi.step_m;
+  const coverage::CoverageEngine engine = coverage::MakeEngine(fine, options);
+  const coverage::RoiSamples& roi = engine.roi();
+  const coverage::Bitset covered =
+      coverage::AtLeastK(engine.VisibleMany(layout.Poses()), roi.size(), k);
+  out->fine_points = roi.size();
+  out->fine_uncovered = roi.size() - covered.Count();
+  for (size_t i = 0; i < roi.size(); ++i) {
+    const Eigen::Vector3i& ijk = roi.ijk[i];
+    if (ijk.x() % 2 == 0 || ijk.y() % 2 == 0 || ijk.z() % 2 == 0) continue;
+    ++out->shifted_points;
+    out->shifted_uncovered += covered.Test(i) ? 0 : 1;
+  }
+}
+
+VolumeEvaluation EvaluateVolume(const geometry::Scene& scene,
+                                const layout::Layout& layout,
+                                const coverage::CoverageOptions& options, int k,
+                                const std::vector<coverage::Bitset>& sample_sets) {
+  const coverage::CoverageEngine cells = coverage::MakeVolumeEngine(scene, options);
+  VolumeEvaluation out;
+  coverage::Bitset uncertain;
+  out.cells = coverage::CountVolume(sample_sets, cells.VisibleMany(layout.Poses()),
+                                    cells.roi().size(), k, &uncertain);
+  out.uncertain.assign(cells.roi().size(), 0);
+  for (size_t i : uncertain.Indices()) out.uncertain[i] = 1;
+  AuditFinerGrid(scene, layout, options, k, &out);
+  return out;
+}
+
 }  // namespace
 
 std::string EvaluateOptions::validate() const {
@@ -56,7 +94,9 @@ Evaluation EvaluateLayout(const geometry::Scene& scene, const layout::Layout& la
   out.occlusion_used = engine.has_occlusion();
   out.occluder_triangles = engine.occluder() ? engine.occluder()->num_triangles() : 0;
   const int k = options.k > 0 ? options.k : scene.requirements.k;
-  out.report = coverage::Summarize(engine.VisibleMany(layout.Poses()), out.roi.size(), k);
+  const std::vector<coverage::Bitset> sets = engine.VisibleMany(layout.Poses());
+  out.report = coverage::Summarize(sets, out.roi.size(), k);
+  if (options.volume) out.volume = EvaluateVolume(scene, layout, engine_options, k, sets);
   return out;
 }
 
@@ -88,6 +128,23 @@ std::string FormatReportText(const Evaluation& e, const layout::Layout& layout,
   row("min n", std::to_string(r.min_n));
   std::snprintf(line, sizeof line, "%.3f", r.mean_n);
   row("mean n", line);
+
+  if (e.volume) {
+    const VolumeEvaluation& v = *e.volume;
+    const coverage::VolumeCounts& c = v.cells;
+    std::snprintf(line, sizeof line,
+                  "%zu cells of %g m: %zu certified, %zu uncertain, %zu uncovered",
+                  c.cells, e.roi.step_m, c.covered, c.uncertain, c.uncovered);
+    row("volume", line);
+    if (v.fine_points > 0) {
+      std::snprintf(line, sizeof line, "%zu of %zu points uncovered", v.fine_uncovered,
+                    v.fine_points);
+      row("finer grid", line);
+      std::snprintf(line, sizeof line, "%zu of %zu points uncovered", v.shifted_uncovered,
+                    v.shifted_points);
+      row("shifted", line);
+    }
+  }
 
   size_t id_width = 6, rail_width = 4;
   for (const auto& c : layout.cameras) {
@@ -124,6 +181,18 @@ std::string FormatReportText(const Evaluation& e, const layout::Layout& layout,
                     short_of == 1 ? "" : "s", r.k);
   }
   out += line;
+  if (e.volume) {
+    const coverage::VolumeCounts& c = e.volume->cells;
+    if (c.covered == c.cells)
+      std::snprintf(
+          line, sizeof line,
+          "volume certified: every cell is covered in full (docs/coverage.md)\n");
+    else
+      std::snprintf(line, sizeof line,
+                    "volume NOT certified: %zu uncertain and %zu uncovered cell%s\n",
+                    c.uncertain, c.uncovered, c.uncertain + c.uncovered == 1 ? "" : "s");
+    out += line;
+  }
   return out;
 }
 
@@ -143,6 +212,19 @@ std::string FormatReportJson(const Evaluation& e, const layout::Layout& layout,
   doc["k_covered"] = r.k_covered;
   doc["all_k_covered"] = e.all_k_covered();
   doc["n_histogram"] = Histogram(r.n);
+  if (e.volume) {
+    const VolumeEvaluation& v = *e.volume;
+    doc["volume"] = {{"step_m", e.roi.step_m},
+                     {"cells", v.cells.cells},
+                     {"certified", v.cells.covered},
+                     {"uncertain", v.cells.uncertain},
+                     {"uncovered", v.cells.uncovered},
+                     {"fine_points", v.fine_points},
+                     {"fine_uncovered", v.fine_uncovered},
+                     {"shifted_points", v.shifted_points},
+                     {"shifted_uncovered", v.shifted_uncovered},
+                     {"all_certified", v.cells.covered == v.cells.cells}};
+  }
   nlohmann::ordered_json cameras = nlohmann::ordered_json::array();
   for (size_t i = 0; i < layout.cameras.size() && i < r.per_camera_visible.size(); ++i) {
     nlohmann::ordered_json c;

@@ -317,6 +317,21 @@ VerifyReport Verify(const geometry::Scene& scene, const layout::Layout& layout,
   }
   report.full = Summarise(roi, vis_full, report.k, options.max_regions);
   report.reduced = Summarise(roi, vis_reduced, report.k, options.max_regions);
+  if (options.volume) {
+    std::shared_ptr<const coverage::CellOccluders> cells_occluders;
+    if (report.occlusion)
+      cells_occluders = std::make_shared<coverage::CellOccluders>(
+          coverage::MakeCellOccluders(scene.room, scene.roi.exclusions));
+    auto count = [&](const geometry::FovLimits& fov,
+                     const std::vector<coverage::Bitset>& samples) {
+      const coverage::CoverageEngine cells =
+          coverage::MakeCellEngine(roi, fov, cells_occluders, cov, scene.source_path);
+      return coverage::CountVolume(samples, cells.VisibleMany(poses), roi.size(),
+                                   report.k);
+    };
+    report.volume_full = count(scene.camera.FullFov(), vis_full);
+    report.volume_reduced = count(scene.camera.ReducedFov(), vis_reduced);
+  }
   return report;
 }
 
@@ -380,6 +395,20 @@ std::string FormatVerifyReport(const VerifyReport& r) {
          (r.occlusion ? "on" : "off") + "):\n";
   out += coverage_line("full FOV:", r.full);
   out += coverage_line("reduced FOV:", r.reduced);
+  auto volume_line = [&](const char* name, const coverage::VolumeCounts& v) {
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "  %-12s %zu of %zu cells certified, %zu uncertain, %zu uncovered\n",
+                  name, v.covered, v.cells, v.uncertain, v.uncovered);
+    return std::string(b);
+  };
+  if (r.volume_full && r.volume_reduced) {
+    out +=
+        "Volume (each point's cell covered in full by one camera, "
+        "docs/coverage.md):\n";
+    out += volume_line("full FOV:", *r.volume_full);
+    out += volume_line("reduced FOV:", *r.volume_reduced);
+  }
   if (r.full.uncovered > 0) {
     out += "\nUncovered regions (full FOV), " + std::to_string(r.full.regions_total) +
            " in all, largest first:\n";
@@ -437,7 +466,13 @@ std::string VerifyReportToJson(const VerifyReport& r) {
     j["corrections"] = c.corrections;
     cameras.push_back(j);
   }
-  const nlohmann::ordered_json out = {
+  auto volume_json = [](const coverage::VolumeCounts& v) {
+    return nlohmann::ordered_json{{"cells", v.cells},
+                                  {"certified", v.covered},
+                                  {"uncertain", v.uncertain},
+                                  {"uncovered", v.uncovered}};
+  };
+  nlohmann::ordered_json out = {
       {"tolerances",
        {{"angle_deg", RadToDeg(r.tolerances.angle_rad)},
         {"roll_extra_deg", RadToDeg(r.tolerances.roll_rad)},
@@ -451,6 +486,9 @@ std::string VerifyReportToJson(const VerifyReport& r) {
       {"all_pass", r.all_pass()},
       {"coverage_complete", r.coverage_complete()},
       {"exit_code", r.exit_code()}};
+  if (r.volume_full && r.volume_reduced)
+    out["volume"] = {{"full_fov", volume_json(*r.volume_full)},
+                     {"reduced_fov", volume_json(*r.volume_reduced)}};
   return out.dump(2) + "\n";
 }
 

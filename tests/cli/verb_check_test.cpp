@@ -13,6 +13,7 @@
 #include "cli_runner.hpp"
 #include "vantage/coverage/engine.hpp"
 #include "vantage/coverage/report.hpp"
+#include "vantage/coverage/volume.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/layout_io.hpp"
@@ -172,6 +173,78 @@ TEST_F(Check, MapIsWrittenAsPngOrSvg) {
   // No temp files left beside the outputs.
   for (const auto& e : std::filesystem::directory_iterator(dir_.path()))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+// --volume: the cell figures equal the library's (sample engine and cell
+// engine), the finer grids are reported, the exit code follows the cells, and
+// the map crosses out the uncertain columns.
+TEST_F(Check, VolumeEqualsTheLibraryAndDrawsUncertainCells) {
+  const coverage::CoverageEngine samples = coverage::MakeEngine(scene_);
+  const coverage::CoverageEngine cells = coverage::MakeVolumeEngine(scene_);
+  size_t uncertain_seen = 0;
+  for (const auto* layout : {&full_, &partial_}) {
+    const std::string& path = layout == &full_ ? full_path_ : partial_path_;
+    SCOPED_TRACE(path);
+    const coverage::VolumeCounts ref = coverage::CountVolume(
+        samples.VisibleMany(layout->Poses()), cells.VisibleMany(layout->Poses()),
+        samples.roi().size(), 1);
+    const CliResult r =
+        RunVantage({"check", scene_path_, path, "--json", "--volume"}, dir_);
+    ASSERT_TRUE(nlohmann::json::accept(r.out)) << r.out << r.err;
+    const auto doc = nlohmann::json::parse(r.out)["volume"];
+    EXPECT_EQ(doc["cells"], ref.cells);
+    EXPECT_EQ(doc["certified"], ref.covered);
+    EXPECT_EQ(doc["uncertain"], ref.uncertain);
+    EXPECT_EQ(doc["uncovered"], ref.uncovered);
+    EXPECT_EQ(doc["cells"], ref.covered + ref.uncertain + ref.uncovered);
+    geometry::Scene fine = scene_;
+    fine.roi.step_m = 0.5 * scene_.roi.step_m;
+    EXPECT_EQ(doc["fine_points"], coverage::SampleRoi(fine).size());
+    EXPECT_GT(doc["shifted_points"].get<size_t>(), 0u);
+    EXPECT_EQ(r.exit_code, ref.covered == ref.cells ? 0 : 1);
+    uncertain_seen += ref.uncertain;
+  }
+  ASSERT_GT(uncertain_seen, 0u) << "the fixture must show uncertain cells";
+  // Sample-covered but not certified: plain check passes, --volume does not.
+  const CliResult text = RunVantage({"check", scene_path_, full_path_, "--volume"}, dir_);
+  EXPECT_THAT(text.out, HasSubstr("volume      "));
+  EXPECT_THAT(text.out, HasSubstr("finer grid  "));
+  // The map: purple crosses where cells are uncertain.
+  const std::string png = dir_ / "volume.png", plain = dir_ / "plain.png";
+  RunVantage({"check", scene_path_, full_path_, "--volume", "--map", png}, dir_);
+  RunVantage({"check", scene_path_, full_path_, "--map", plain}, dir_);
+  auto purple = [](const std::string& file) {
+    cairo_surface_t* s = cairo_image_surface_create_from_png(file.c_str());
+    int count = 0;
+    if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
+      const int w = cairo_image_surface_get_width(s),
+                h = cairo_image_surface_get_height(s);
+      const int stride = cairo_image_surface_get_stride(s);
+      const unsigned char* d = cairo_image_surface_get_data(s);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const unsigned char* p = d + y * stride + 4 * x;  // B G R A
+          count += p[2] > 110 && p[2] < 170 && p[1] < 40 && p[0] > 130 && p[0] < 190;
+        }
+    }
+    cairo_surface_destroy(s);
+    return count;
+  };
+  const CliResult full_volume =
+      RunVantage({"check", scene_path_, full_path_, "--json", "--volume"}, dir_);
+  if (nlohmann::json::parse(full_volume.out)["volume"]["uncertain"] > 0) {
+    EXPECT_GT(purple(png), 200);
+  }
+  EXPECT_EQ(purple(plain), 0);
+}
+
+TEST_F(Check, VolumeRefusesCellsLargerThanTheFov) {
+  const std::string big = dir_ / "big.yaml";
+  WriteFile(big, Replace(PillarSceneText(), "step: 0.1", "step: 3"));
+  const CliResult r = RunVantage({"check", big, full_path_, "--volume"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("roi.step: cells of 3"));
+  EXPECT_EQ(r.out, "");
 }
 
 TEST_F(Check, MalformedLayoutIsReportedWithFileLineAndField) {

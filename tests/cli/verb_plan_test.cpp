@@ -50,6 +50,51 @@ TEST_F(Plan, LayoutPassesTheCheckAndNamesItsSceneRelativeToItself) {
   EXPECT_EQ(report["uncovered"], 0) << check.out;
 }
 
+// --volume: the planned layout is certified by the independent check (every
+// cell, and nothing uncovered on the finer and the shifted grid), with at least
+// as many cameras as the sample plan.
+TEST_F(Plan, VolumeLayoutIsCertifiedByTheCheck) {
+  const std::string samples = dir_ / "out/samples.json",
+                    volume = dir_ / "out/volume.json";
+  const CliResult a = RunVantage(
+      {"plan", scene_path_, "-o", samples, "--json", "--no-progress", "--no-bound"},
+      dir_);
+  ASSERT_EQ(a.exit_code, 0) << a.out << a.err;
+  const CliResult b = RunVantage({"plan", scene_path_, "-o", volume, "--json",
+                                  "--no-progress", "--no-bound", "--volume"},
+                                 dir_);
+  ASSERT_EQ(b.exit_code, 0) << b.out << b.err;
+  const nlohmann::json sa = nlohmann::json::parse(a.out),
+                       sb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(sb["mode"], "volume");
+  EXPECT_EQ(sb["uncovered"], 0);
+  EXPECT_GE(sb["cameras"].get<int>(), sa["cameras"].get<int>());
+  const CliResult check =
+      RunVantage({"check", scene_path_, volume, "--json", "--volume"}, dir_);
+  ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
+  const nlohmann::json v = nlohmann::json::parse(check.out)["volume"];
+  EXPECT_EQ(v["uncertain"], 0);
+  EXPECT_EQ(v["uncovered"], 0);
+  EXPECT_EQ(v["fine_uncovered"], 0);
+  EXPECT_EQ(v["shifted_uncovered"], 0);
+}
+
+TEST_F(Plan, VolumeRefusesFaceModeAndOversizedCells) {
+  const std::string layout = dir_ / "never.json";
+  CliResult r = RunVantage(
+      {"plan", scene_path_, "-o", layout, "--volume", "--face", "--no-progress"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--volume: volume coverage is not for face mode"),
+            std::string::npos)
+      << r.err;
+  const std::string big = dir_ / "big.yaml";
+  WriteFile(big, Replace(PillarSceneText(), "step: 0.1", "step: 3"));
+  r = RunVantage({"plan", big, "-o", layout, "--volume", "--no-progress"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("roi.step: cells of 3"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(layout));
+}
+
 TEST_F(Plan, SameSeedGivesTheSameFile) {
   const std::string a = dir_ / "a.json", b = dir_ / "b.json";
   for (const std::string& out : {a, b}) {

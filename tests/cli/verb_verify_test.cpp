@@ -81,6 +81,41 @@ TEST_F(Verify, BeyondToleranceExitsOneWithCorrections) {
   EXPECT_EQ(r.exit_code, 0) << r.out;
 }
 
+// --volume: the cell figures of the as-built poses, full and reduced FOV, in
+// the text and JSON; they partition the cells and never certify more cells than
+// the samples cover; without the flag there is no volume section.
+TEST_F(Verify, VolumeReportsCellsForBothFovs) {
+  const std::string asbuilt = AsBuiltFile(1.0, -0.01);
+  const CliResult r = RunVantage(
+      {"verify", scene_path_, layout_path_, asbuilt, "--json", "--volume"}, dir_);
+  ASSERT_TRUE(nlohmann::json::accept(r.out)) << r.out << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  for (const char* fov : {"full_fov", "reduced_fov"}) {
+    SCOPED_TRACE(fov);
+    const nlohmann::json& v = doc["volume"][fov];
+    const size_t points = doc["coverage"][fov]["points"];
+    const size_t covered = points - doc["coverage"][fov]["uncovered"].get<size_t>();
+    EXPECT_EQ(v["cells"], points);
+    EXPECT_EQ(v["certified"].get<size_t>() + v["uncertain"].get<size_t>() +
+                  v["uncovered"].get<size_t>(),
+              points);
+    EXPECT_LE(v["certified"].get<size_t>(), covered);
+    EXPECT_EQ(v["uncovered"], doc["coverage"][fov]["uncovered"]);
+  }
+  // The reduced FOV is inside the full one: it certifies no more cells.
+  EXPECT_LE(doc["volume"]["reduced_fov"]["certified"],
+            doc["volume"]["full_fov"]["certified"]);
+  const bool certified =
+      doc["volume"]["full_fov"]["certified"] == doc["volume"]["full_fov"]["cells"];
+  EXPECT_EQ(doc["coverage_complete"], certified);
+  const CliResult text =
+      RunVantage({"verify", scene_path_, layout_path_, asbuilt, "--volume"}, dir_);
+  EXPECT_THAT(text.out, HasSubstr("Volume (each point's cell covered in full"));
+  const CliResult plain =
+      RunVantage({"verify", scene_path_, layout_path_, asbuilt}, dir_);
+  EXPECT_EQ(plain.out.find("Volume"), std::string::npos);
+}
+
 TEST_F(Verify, MalformedAsBuiltExitsTwoWithFileAndLine) {
   const std::string bad = dir_ / "bad.yaml";
   WriteFile(bad,

@@ -8,6 +8,7 @@ vantage_test(coverage_tests
     report_test.cpp
     roi_test.cpp
     tiled_visibility_test.cpp
+    volume_test.cpp
   LIBS vantage::coverage ${OCTOMAP_LIBRARIES})
 # roi_test builds a tiny OctoMap file.
 target_include_directories(coverage_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -9,6 +9,7 @@
 
 #include "vantage/coverage/engine.hpp"
 #include "vantage/coverage/ray_caster.hpp"
+#include "vantage/coverage/volume.hpp"
 #include "vantage/geometry/units.hpp"
 
 namespace vantage::report {
@@ -109,6 +110,64 @@ TEST(Evaluate, MatchesTheEngineWithAndWithoutOcclusion) {
   geometry::Scene no_rays = scene;
   no_rays.requirements.occlusion = false;
   EXPECT_FALSE(EvaluateLayout(no_rays, layout).occlusion_used);
+}
+
+// --volume figures: cells as the library counts them, and the finer-grid audit
+// recomputed here point by point: every point of the 2x finer grid inside a
+// certified cell is covered (the certificate seen through the sample rule),
+// and the shifted grid is the finer grid's cell corners.
+TEST(Evaluate, VolumeCountsAndTheFinerGridAudit) {
+  const geometry::Scene scene = PillarScene();
+  const Layout layout = FourCorners();
+  EvaluateOptions options;
+  options.volume = true;
+  const Evaluation e = EvaluateLayout(scene, layout, options);
+  ASSERT_TRUE(e.volume);
+  const coverage::CoverageEngine samples = coverage::MakeEngine(scene);
+  const coverage::CoverageEngine cells = coverage::MakeVolumeEngine(scene);
+  const std::vector<coverage::Bitset> cell_sets = cells.VisibleMany(layout.Poses());
+  const coverage::VolumeCounts ref = coverage::CountVolume(
+      samples.VisibleMany(layout.Poses()), cell_sets, samples.roi().size(), 1);
+  EXPECT_EQ(e.volume->cells.covered, ref.covered);
+  EXPECT_EQ(e.volume->cells.uncertain, ref.uncertain);
+  EXPECT_EQ(e.volume->cells.uncovered, ref.uncovered);
+  EXPECT_GT(ref.covered, 0u);
+  EXPECT_GT(ref.uncertain, 0u);
+  size_t flagged = 0;
+  for (uint8_t u : e.volume->uncertain) flagged += u;
+  EXPECT_EQ(flagged, ref.uncertain);
+  EXPECT_EQ(e.complete(), ref.covered == ref.cells);
+
+  geometry::Scene fine = scene;
+  fine.roi.step_m = 0.05;
+  const coverage::CoverageEngine fine_engine = coverage::MakeEngine(fine);
+  const coverage::RoiSamples& f = fine_engine.roi();
+  ASSERT_EQ(e.volume->fine_points, f.size());
+  const coverage::Bitset fine_covered =
+      coverage::AtLeastK(fine_engine.VisibleMany(layout.Poses()), f.size(), 1);
+  EXPECT_EQ(e.volume->fine_uncovered, f.size() - fine_covered.Count());
+  coverage::Bitset certified = coverage::AtLeastK(cell_sets, cells.roi().size(), 1);
+  const coverage::RoiSamples& c = cells.roi();
+  size_t inside_certified = 0, shifted = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const Eigen::Vector3d p = f.point(i);
+    const Eigen::Vector3d g = (p - c.origin) / c.step_m;
+    const bool corner = (((g.array() - g.array().floor()) - 0.5).abs() < 1e-4).all();
+    shifted += corner;
+    for (size_t j : certified.Indices())
+      if (((c.point(j) - p).cwiseAbs().array() <= 0.5 * c.step_m + 1e-6).all()) {
+        ++inside_certified;
+        EXPECT_TRUE(fine_covered.Test(i)) << p.transpose();
+        break;
+      }
+  }
+  EXPECT_EQ(e.volume->shifted_points, shifted);
+  EXPECT_GT(inside_certified, 1000u);
+  // Volume figures in the text and JSON reports.
+  const ReportSource source{"pillar.yaml", "layout.json"};
+  EXPECT_THAT(FormatReportText(e, layout, source), HasSubstr("volume      "));
+  const auto doc = nlohmann::json::parse(FormatReportJson(e, layout, source));
+  EXPECT_EQ(doc["volume"]["uncertain"], ref.uncertain);
 }
 
 TEST(Evaluate, KComesFromTheSceneUnlessGiven) {

@@ -8,3 +8,4 @@
 #include "vantage/coverage/ray_caster.hpp"
 #include "vantage/coverage/report.hpp"
 #include "vantage/coverage/roi.hpp"
+#include "vantage/coverage/volume.hpp"

@@ -48,6 +48,10 @@ struct HeatMapOptions {
   bool draw_room = true;  // room boxes and prisms; mesh triangles within the ROI's
                           // height range as a footprint
   bool draw_rails = true;
+  // Per ROI point, 1 = its cell is uncertain (coverage/volume.hpp: the sample is
+  // covered, no camera certifies the whole cell); columns holding one are
+  // crossed out in purple. Empty = no volume overlay; else one value per point.
+  std::vector<uint8_t> uncertain;
   std::string validate() const;  // empty = OK
 };
 

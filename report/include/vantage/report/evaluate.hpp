@@ -3,20 +3,40 @@
 // report as text or JSON.
 
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "vantage/coverage/report.hpp"
 #include "vantage/coverage/roi.hpp"
+#include "vantage/coverage/volume.hpp"
 #include "vantage/geometry/scene.hpp"
 #include "vantage/layout/layout.hpp"
 
 namespace vantage::report {
 
 struct EvaluateOptions {
-  int k = 0;                     // required coverage; 0 = scene.requirements.k
-  bool occlusion = true;         // false: FOV only even when the scene asks for occlusion
-  int threads = 0;               // TBB threads: 0 = all, 1 = serial
+  int k = 0;              // required coverage; 0 = scene.requirements.k
+  bool occlusion = true;  // false: FOV only even when the scene asks for occlusion
+  int threads = 0;        // TBB threads: 0 = all, 1 = serial
+  // Also certify the volume: each point's cell (coverage/volume.hpp), and audit
+  // the layout on the 2x finer grid and the half-cell-shifted grid.
+  bool volume = false;
   std::string validate() const;  // empty = OK
+};
+
+// The volume figures of a layout (EvaluateOptions::volume).
+struct VolumeEvaluation {
+  coverage::VolumeCounts cells;    // covered / uncertain / uncovered cells
+  std::vector<uint8_t> uncertain;  // per ROI point: 1 = its cell is uncertain
+  // The sample rule on the grid of half the step (same origin; empty for an
+  // OctoMap ROI) and on its points with odd indices in x, y and z: the cell
+  // corners, i.e. the grid shifted by half a cell. Points with n < k.
+  size_t fine_points = 0;
+  size_t fine_uncovered = 0;
+  size_t shifted_points = 0;
+  size_t shifted_uncovered = 0;
 };
 
 struct Evaluation {
@@ -24,12 +44,19 @@ struct Evaluation {
   coverage::CoverageReport report;  // n per point, k-coverage, per-camera share
   bool occlusion_used = false;      // rays were cast (option, scene and room agree)
   size_t occluder_triangles = 0;    // triangles of the room mesh when used
+  std::optional<VolumeEvaluation> volume;  // when EvaluateOptions::volume
   bool all_k_covered() const { return report.k_covered == report.points; }
+  // Every cell certified (volume evaluated), else all_k_covered().
+  bool complete() const {
+    return volume ? volume->cells.covered == volume->cells.cells : all_k_covered();
+  }
 };
 
 // Reduced FOV of scene.camera, ROI = coverage::SampleRoi(scene), occlusion by
 // Embree over scene.room.Triangulate() when options.occlusion and
-// scene.requirements.occlusion and the room is not empty. Deterministic.
+// scene.requirements.occlusion and the room is not empty. Deterministic. With
+// options.volume also the cell certificate (coverage::MakeVolumeEngine) and the
+// finer-grid audit; throws InputError when the ROI is not a grid.
 // Throws vantage::InputError (bad ROI) or std::invalid_argument
 // (options.validate()).
 Evaluation EvaluateLayout(const geometry::Scene& scene, const layout::Layout& layout,

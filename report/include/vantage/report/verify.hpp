@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/coverage/volume.hpp"
 #include "vantage/geometry/camera_model.hpp"
 #include "vantage/geometry/pose.hpp"
 #include "vantage/geometry/scene.hpp"
@@ -25,6 +26,7 @@ struct VerifyOptions {
   std::optional<geometry::Tolerances> tolerances;
   bool occlusion = true;         // cast rays (and scene.requirements.occlusion)
   size_t max_regions = 20;       // uncovered regions listed in the report (>= 1)
+  bool volume = false;           // also certify each point's cell (coverage/volume.hpp)
   std::string validate() const;  // empty = OK
 };
 
@@ -91,11 +93,18 @@ struct VerifyReport {
   std::vector<CameraCheck> cameras;  // planned order, then the unplanned ones
   CoverageCheck full;                // as-built poses, full FOV
   CoverageCheck reduced;             // as-built poses, reduced FOV
+  // VerifyOptions::volume: cells certified / uncertain / uncovered with the
+  // as-built poses, full and reduced FOV.
+  std::optional<coverage::VolumeCounts> volume_full, volume_reduced;
 
   // Every planned camera measured and PASS, none unplanned.
   bool all_pass() const;
-  // The full-FOV coverage with the as-built poses leaves nothing below k.
-  bool coverage_complete() const { return full.uncovered == 0; }
+  // The full-FOV coverage with the as-built poses leaves nothing below k (with
+  // the volume checked: every cell certified with the full FOV).
+  bool coverage_complete() const {
+    if (volume_full) return volume_full->covered == volume_full->cells;
+    return full.uncovered == 0;
+  }
   // 0 when all_pass() and coverage_complete(), else 1.
   int exit_code() const { return all_pass() && coverage_complete() ? 0 : 1; }
 };
