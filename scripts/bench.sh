@@ -72,6 +72,14 @@ header() {
   echo "   $(uname -m), $(nproc) cores, load average:$(uptime | sed 's/.*load average://')"
 }
 
+# cli_section <out dir> <title>: a section that runs the `vantage` CLI: builds it,
+# makes the output folder and prints the header.
+cli_section() {
+  ensure_built vantage
+  mkdir -p "$1"
+  header "$2"
+}
+
 # ---------------------------------------------------------------- coverage
 # FOV tests/s: items_per_second = point-camera tests (seed lab: 21 204 points,
 # paper 001 reduced Kinect FOV). Occlusion: rays_per_second = segments cast to
@@ -109,11 +117,8 @@ section_paper_pso() {
 # 0`: every direction required; docs/performance.md's 349-camera figure).
 SECTIONS+=(plan)
 section_plan() {
-  ensure_built vantage
-  local vantage="$BUILD_DIR/cli/vantage"
-  local out="${PLAN_OUT:-$BUILD_DIR/bench-plan}"
-  mkdir -p "$out"
-  header "plan (vantage plan, seed lab)"
+  local vantage="$BUILD_DIR/cli/vantage" out="${PLAN_OUT:-$BUILD_DIR/bench-plan}"
+  cli_section "$out" "plan (vantage plan, seed lab)"
   local runs=() seed step
   for seed in ${PLAN_SEEDS:-1 2 3}; do
     "$vantage" plan examples/seed-lab/scene.yaml -o "$out/points-$seed.json" --seed "$seed" \
@@ -353,6 +358,52 @@ for d in sorted(p for p in out.iterdir() if (p / "metrics.json").exists()):
           f"{p['cameras_detecting']['time_none_s']:>5.2f}/{q['cameras_detecting']['time_none_s']:<6.2f} "
           f"{p['id_switches'] + q['id_switches']:>5} {t['realtime_factor']:5.2f} "
           f"{t['cpu_realtime_factor']:5.2f} {t['pipeline_ms_per_period']:9.2f}")
+PY
+}
+
+# ---------------------------------------------------------------- volume
+# Issue 16: sample coverage vs volume coverage. Per scene (VOLUME_SCENES, default
+# the seed lab and the office), `vantage plan` (sample coverage) and `vantage
+# plan --volume` (every cell certified), both --seed 1, then `vantage check
+# --volume` of each layout: cameras, plan wall seconds, cells certified /
+# uncertain / uncovered, and the sample rule on the 2x finer grid and on the
+# half-cell-shifted grid (uncovered of points). Layouts and reports go to
+# $VOLUME_OUT (default $BUILD_DIR/bench-volume). PLAN_ARGS: extra plan flags.
+SECTIONS+=(volume)
+section_volume() {
+  local vantage="$BUILD_DIR/cli/vantage" out="${VOLUME_OUT:-$BUILD_DIR/bench-volume}"
+  cli_section "$out" "volume (vantage plan [--volume] --seed 1, then vantage check --volume)"
+  local runs=() scene name mode flag
+  for scene in ${VOLUME_SCENES:-examples/seed-lab/scene.yaml examples/office/scene.yaml}; do
+    name=$(basename "$(dirname "$scene")")
+    for mode in samples volume; do
+      flag=()
+      [ "$mode" = volume ] && flag=(--volume)
+      # shellcheck disable=SC2086
+      "$vantage" plan "$scene" -o "$out/$name-$mode.json" --seed 1 --json --no-progress \
+        "${flag[@]}" ${PLAN_ARGS:-} > "$out/$name-$mode.plan" || true
+      "$vantage" check "$scene" "$out/$name-$mode.json" --volume --json \
+        --map "$out/$name-$mode.png" > "$out/$name-$mode.check" || true
+      runs+=("$out/$name-$mode")
+    done
+  done
+  python3 - "${runs[@]}" <<'PY'
+import json, pathlib, sys
+print(f"{'run':<16} {'cams':>4} {'plan s':>7} {'cells':>7} {'certified':>9} "
+      f"{'uncertain':>9} {'uncov':>5} {'finer grid uncov':>18} {'shifted uncov':>16}")
+for f in sys.argv[1:]:
+    name = pathlib.Path(f).name
+    try:
+        plan = json.loads(pathlib.Path(f + ".plan").read_text())
+        v = json.loads(pathlib.Path(f + ".check").read_text())["volume"]
+    except (ValueError, KeyError, OSError) as e:
+        print(f"{name:<16} failed: {e}")
+        continue
+    fine = f"{v['fine_uncovered']} / {v['fine_points']}"
+    shifted = f"{v['shifted_uncovered']} / {v['shifted_points']}"
+    print(f"{name:<16} {plan['cameras']:>4} {plan['seconds']:>7.1f} {v['cells']:>7} "
+          f"{v['certified']:>9} {v['uncertain']:>9} {v['uncovered']:>5} {fine:>18} "
+          f"{shifted:>16}")
 PY
 }
 
