@@ -17,6 +17,7 @@
 #include "progress.hpp"
 #include "signals.hpp"
 #include "vantage/coverage/engine.hpp"
+#include "vantage/coverage/report.hpp"
 #include "vantage/coverage/volume.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
@@ -211,6 +212,24 @@ std::string SceneRelativeToLayout(const std::string& scene_path,
   return rel.empty() ? scene_abs.string() : rel.string();
 }
 
+// The volume figure of a sample plan (--objective margin): cells of the layout
+// certified in full (coverage/volume.hpp), as `vantage check --volume` counts.
+std::string VolumeNote(const geometry::Scene& scene, const coverage::CoverageOptions& co,
+                       const layout::Layout& layout, int k) {
+  try {
+    const coverage::CoverageEngine cells = coverage::MakeVolumeEngine(scene, co);
+    const size_t n = cells.roi().size();
+    const size_t certified =
+        coverage::AtLeastK(cells.VisibleMany(layout.Poses()), n, k).Count();
+    return Format(
+        "volume: %zu of %zu cells certified in full (the margin is of the "
+        "samples; plan --volume certifies every cell)",
+        certified, n);
+  } catch (const vantage::InputError& e) {
+    return std::string("volume: not certifiable: ") + e.what();
+  }
+}
+
 int RunPlan(const PlanArgs& a) {
   if (a.method != "setcover" && a.method != "paper")
     throw vantage::InputError(
@@ -305,6 +324,9 @@ int RunPlan(const PlanArgs& a) {
     summary.notes.push_back(
         "volume: the elements are the points' cells, each covered in full by one "
         "camera (docs/coverage.md); the margin is beyond each cell's ball");
+  else if (!face && a.objective == "margin" && !summary.layout.cameras.empty())
+    summary.notes.push_back(
+        VolumeNote(scene, co, summary.layout, a.k > 0 ? a.k : scene.requirements.k));
 
   // Only a layout that has cameras is written (a stop before the first complete
   // cover leaves the old file alone).

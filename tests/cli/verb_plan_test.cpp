@@ -79,6 +79,28 @@ TEST_F(Plan, VolumeLayoutIsCertifiedByTheCheck) {
   EXPECT_EQ(v["shifted_uncovered"], 0);
 }
 
+// The margin objective reports the volume figure of its (sample) layout: the
+// same count as the independent check.
+TEST_F(Plan, MarginObjectiveReportsTheVolumeFigure) {
+  const std::string layout = dir_ / "out/margin.json";
+  const CliResult plan =
+      RunVantage({"plan", scene_path_, "-o", layout, "--json", "--no-progress",
+                  "--no-bound", "--objective", "margin"},
+                 dir_);
+  ASSERT_EQ(plan.exit_code, 0) << plan.out << plan.err;
+  const CliResult check =
+      RunVantage({"check", scene_path_, layout, "--json", "--volume"}, dir_);
+  const nlohmann::json v = nlohmann::json::parse(check.out)["volume"];
+  const std::string expected = "volume: " + std::to_string(v["certified"].get<size_t>()) +
+                               " of " + std::to_string(v["cells"].get<size_t>()) +
+                               " cells certified in full";
+  bool found = false;
+  const nlohmann::json summary = nlohmann::json::parse(plan.out);
+  for (const auto& note : summary["notes"])
+    found = found || note.get<std::string>().rfind(expected, 0) == 0;
+  EXPECT_TRUE(found) << expected << "\n" << plan.out;
+}
+
 TEST_F(Plan, VolumeRefusesFaceModeAndOversizedCells) {
   const std::string layout = dir_ / "never.json";
   CliResult r = RunVantage(
