@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "vantage/coverage/report.hpp"
@@ -299,11 +300,15 @@ CoverageEngine MakeCellEngine(const RoiSamples& roi, const geometry::FovLimits& 
     throw vantage::InputError(source, 0, "roi.step",
                               "volume coverage needs a grid ROI (cells of one step)");
   const geometry::FovLimits eroded = ErodeFov(fov, CellBallRadius(roi.step_m));
-  if (const std::string why = eroded.validate(); !why.empty())
-    throw vantage::InputError(
-        source, 0, "roi.step",
-        "cells of " + std::to_string(roi.step_m) +
-            " m do not fit in the camera's field of view (eroded FOV: " + why + ")");
+  if (const std::string why = eroded.validate(); !why.empty()) {
+    char step[32];
+    std::snprintf(step, sizeof step, "%g", roi.step_m);
+    throw vantage::InputError(source, 0, "roi.step",
+                              std::string("cells of ") + step +
+                                  " m do not fit in the camera's field of view (got an "
+                                  "empty eroded FOV: " +
+                                  why + ")");
+  }
   std::shared_ptr<const RayCaster> caster;
   if (occluders && options.occlusion)
     caster = std::make_shared<CellRayCaster>(std::move(occluders), 0.5 * roi.step_m);

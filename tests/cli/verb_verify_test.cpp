@@ -116,6 +116,16 @@ TEST_F(Verify, VolumeReportsCellsForBothFovs) {
   EXPECT_EQ(plain.out.find("Volume"), std::string::npos);
 }
 
+TEST_F(Verify, VolumeRefusesCellsLargerThanTheFov) {
+  const std::string big = dir_ / "big.yaml";
+  WriteFile(big, Replace(InstallerSceneText(), "step: 0.1", "step: 4"));
+  const CliResult r =
+      RunVantage({"verify", big, layout_path_, AsBuiltFile(0.0, 0.0), "--volume"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("roi.step: cells of 4"));
+  EXPECT_EQ(r.out, "");
+}
+
 TEST_F(Verify, MalformedAsBuiltExitsTwoWithFileAndLine) {
   const std::string bad = dir_ / "bad.yaml";
   WriteFile(bad,

@@ -326,6 +326,11 @@ TEST(CoverageMap, FormatsByExtension) {
                std::invalid_argument);
   EXPECT_THROW(RenderHeatMap(ImageFormat::kPng, scene, roi, {1, 2}, HalfLayout()),
                std::invalid_argument);
+  HeatMapOptions short_uncertain;
+  short_uncertain.uncertain = {1, 0};  // one value per point, or none
+  EXPECT_THROW(
+      RenderHeatMap(ImageFormat::kPng, scene, roi, n, HalfLayout(), short_uncertain),
+      std::invalid_argument);
   std::filesystem::remove_all(dir);
 }
 

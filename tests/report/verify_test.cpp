@@ -19,6 +19,7 @@
 #include "installer_test_scene.hpp"
 #include "vantage/coverage/fov.hpp"
 #include "vantage/coverage/roi.hpp"
+#include "vantage/coverage/volume.hpp"
 #include "vantage/geometry/scene.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
@@ -285,6 +286,51 @@ TEST(Verify, CoverageMatchesABruteForceCount) {
       EXPECT_EQ(in_regions, full);
     }
     EXPECT_EQ(r.exit_code(), 1);
+  }
+}
+
+// --volume: a cell certified by a camera has its 8 corners inside that camera's
+// FOV (the FOV is convex, so the cube is inside iff its corners are), and a cell
+// whose ball of CellBallRadius is inside is certified when nothing occludes:
+// balls <= certified <= corners, for the full and the reduced FOV.
+TEST(Verify, VolumeCellsBetweenTheBallAndTheCornerCounts) {
+  const geometry::Scene scene = TestScene();
+  const Layout layout = PlannedLayout(scene);
+  const coverage::RoiSamples roi = coverage::SampleRoi(scene);
+  VerifyOptions options;
+  options.volume = true;
+  for (double yaw_deg : {0.0, -8.0, 25.0}) {
+    const AsBuilt built = Perturbed(layout, {0.01, 0, 0}, DegToRad(yaw_deg), 0, 0);
+    const VerifyReport r = Verify(scene, layout, built, options);
+    ASSERT_TRUE(r.volume_full && r.volume_reduced);
+    const geometry::Pose pose = built.cameras[0].world_T_camera();
+    for (const bool full : {true, false}) {
+      SCOPED_TRACE(std::to_string(yaw_deg) + (full ? " full" : " reduced"));
+      const geometry::FovLimits fov =
+          full ? scene.camera.FullFov() : scene.camera.ReducedFov();
+      const coverage::VolumeCounts& v = full ? *r.volume_full : *r.volume_reduced;
+      const double h = 0.5 * roi.step_m, rho = coverage::CellBallRadius(roi.step_m);
+      const geometry::FovLimits eroded = coverage::ErodeFov(fov, rho);
+      size_t corners = 0, balls = 0;
+      for (size_t i = 0; i < roi.size(); ++i) {
+        const Eigen::Vector3d c = roi.point(i);
+        bool all = true;
+        for (int k = 0; k < 8 && all; ++k) {
+          const Eigen::Vector3d corner =
+              c + h * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+          all = coverage::FovInsideExact(fov, pose.inverse() * corner);
+        }
+        corners += all;
+        balls += coverage::FovInsideExact(eroded, pose.inverse() * c, 1e-4);
+      }
+      EXPECT_EQ(v.cells, roi.size());
+      EXPECT_LE(v.covered, corners);
+      if (!r.occlusion) {
+        EXPECT_GE(v.covered, balls);
+      }
+      EXPECT_GT(v.covered, 0u);
+      EXPECT_EQ(v.uncovered, (full ? r.full : r.reduced).uncovered);
+    }
   }
 }
 
