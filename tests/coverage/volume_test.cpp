@@ -8,6 +8,7 @@
 #include "test_scenes.hpp"
 #include "vantage/coverage/fov.hpp"
 #include "vantage/errors.hpp"
+#include "vantage/geometry/scene_io.hpp"
 
 namespace vantage::coverage {
 namespace {
@@ -231,52 +232,89 @@ TEST(CellRayCaster, EqualsTheReference) {
   EXPECT_LT(hits, 5 * 3000 - 100);
 }
 
-// The certificate, end to end: random layouts in the furnished lab (with an
-// exclusion); every cell an engine of MakeVolumeEngine certifies for a camera is
-// covered at every fine sample by that camera (inside its reduced FOV by the
-// boundary tolerance, and unoccluded), both in double and in the engine's float
-// rule.
-TEST(MakeVolumeEngine, CertifiedCellsAreCoveredEverywhere) {
-  geometry::Scene scene = FurnishedLab();
-  scene.roi.step_m = 0.2;
-  scene.roi.exclusions.push_back(MakeBox({2.4, 2.6, 0.8}, {0.3, 0.3, 0.3}));
+// Counts of CheckCertificate.
+struct CertificateCheck {
+  size_t certified = 0, uncertain = 0, samples = 0;
+};
+
+// The certificate, brute force: for each pose, every cell MakeVolumeEngine
+// certifies is covered at every fine sample (outside solids and exclusions) by
+// that camera: inside its reduced FOV by the boundary tolerance (double and the
+// engine's float rule) and unoccluded (the naive ray caster).
+CertificateCheck CheckCertificate(const geometry::Scene& scene,
+                                  const std::vector<geometry::Pose>& poses,
+                                  std::mt19937& rng) {
   const CoverageEngine cells = MakeVolumeEngine(scene);
   const CoverageEngine samples = MakeEngine(scene);
-  ASSERT_TRUE(cells.has_occlusion());
+  EXPECT_TRUE(cells.has_occlusion());
   const geometry::FovLimits fov = scene.camera.ReducedFov();
   const CellOccluders occ = MakeCellOccluders(scene.room, scene.roi.exclusions);
   const NaiveRayCaster naive(scene.room.Triangulate());
   const RoiSamples& roi = cells.roi();
   const double h = 0.5 * roi.step_m;
-  std::mt19937 rng(21);
-  size_t certified = 0, uncertain = 0, checked = 0;
-  for (int t = 0; t < 24; ++t) {
-    const geometry::Pose pose = RandomPose(rng);
+  CertificateCheck out;
+  for (const geometry::Pose& pose : poses) {
     const Bitset cert = cells.Visible(pose);
     const Bitset seen = samples.Visible(pose);
     Bitset unsure = seen;
     unsure.AndNot(cert);
-    uncertain += unsure.Count();
+    out.uncertain += unsure.Count();
     const Eigen::Vector3d o = pose.translation().cast<float>().cast<double>();
     const FovCoeffs k = MakeFovCoeffs(fov, pose);
     for (size_t i : cert.Indices()) {
-      ASSERT_TRUE(seen.Test(i));  // a certified cell's centre is covered
-      ++certified;
+      EXPECT_TRUE(seen.Test(i));  // a certified cell's centre is covered
+      ++out.certified;
       for (const Eigen::Vector3d& p : FineSamples(roi.point(i), h, 4, 20, rng)) {
         if (scene.room.InsideSolid(p) || InsideRemoved(occ, p)) continue;
-        ++checked;
-        const Eigen::Vector3d p_camera = pose.inverse() * p;
-        ASSERT_TRUE(FovInsideExact(fov, p_camera)) << "cell " << i;
+        ++out.samples;
         const Eigen::Vector3f pf = p.cast<float>();
-        ASSERT_TRUE(FovInsideFloat(k, pf.x(), pf.y(), pf.z())) << "cell " << i;
-        ASSERT_FALSE(naive.SegmentOccluded(o, p))
-            << "cell " << i << " sample " << p.transpose();
+        const bool ok = FovInsideExact(fov, pose.inverse() * p) &&
+                        FovInsideFloat(k, pf.x(), pf.y(), pf.z()) &&
+                        !naive.SegmentOccluded(o, p);
+        if (!ok) {
+          ADD_FAILURE() << "cell " << i << " sample " << p.transpose() << " camera "
+                        << o.transpose();
+          return out;
+        }
       }
     }
   }
-  EXPECT_GT(certified, 500u);
-  EXPECT_GT(uncertain, 100u);
-  EXPECT_GT(checked, 20000u);
+  return out;
+}
+
+// Random layouts in the furnished lab (boxes, one rotated) with an exclusion.
+TEST(MakeVolumeEngine, CertifiedCellsAreCoveredEverywhere) {
+  geometry::Scene scene = FurnishedLab();
+  scene.roi.step_m = 0.2;
+  scene.roi.exclusions.push_back(MakeBox({2.4, 2.6, 0.8}, {0.3, 0.3, 0.3}));
+  std::mt19937 rng(21);
+  std::vector<geometry::Pose> poses;
+  for (int t = 0; t < 24; ++t) poses.push_back(RandomPose(rng));
+  const CertificateCheck c = CheckCertificate(scene, poses, rng);
+  EXPECT_GT(c.certified, 500u);
+  EXPECT_GT(c.uncertain, 100u);
+  EXPECT_GT(c.samples, 20000u);
+}
+
+// The bundled office: walls, a pillar, a rotated cabinet, an L-shaped shelf
+// (non-convex prism), a table mesh over an exclusion; cameras near the ceiling.
+TEST(MakeVolumeEngine, CertifiedCellsAreCoveredEverywhereInTheOffice) {
+  const geometry::Scene scene = geometry::LoadScene(std::string(VANTAGE_SOURCE_DIR) +
+                                                    "/examples/office/scene.yaml");
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> ux(0.1, 7.9), uy(0.1, 3.9), uwing(4.0, 6.9),
+      uz(1.8, 2.7), uyaw(-geometry::kPi, geometry::kPi),
+      upitch(geometry::DegToRad(10), geometry::DegToRad(50));
+  std::vector<geometry::Pose> poses;
+  for (int t = 0; t < 16; ++t) {
+    Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+    if (t % 3 == 0) p = {0.1 + 3.8 * (ux(rng) - 0.1) / 7.8, uwing(rng), uz(rng)};
+    poses.push_back(geometry::MakeWorldTCamera(p, {uyaw(rng), upitch(rng), 0.0}));
+  }
+  const CertificateCheck c = CheckCertificate(scene, poses, rng);
+  EXPECT_GT(c.certified, 500u);
+  EXPECT_GT(c.uncertain, 50u);
+  EXPECT_GT(c.samples, 20000u);
 }
 
 TEST(MakeVolumeEngine, RejectsNonGridAndOversizedCells) {
