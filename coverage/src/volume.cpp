@@ -146,6 +146,11 @@ std::vector<Shadow> Shadows(const CellOccluders& occ, const Eigen::Vector3d& o,
                             const Box3& region, double reach_m) {
   std::vector<Shadow> out;
   auto add = [&](const Triangle& t, double s0) {
+    // The shadow lies no nearer to o than the triangle: skip triangles beyond reach.
+    Box3 bounds(t.a, t.a);
+    bounds.extend(t.b);
+    bounds.extend(t.c);
+    if (bounds.squaredExteriorDistance(o) > reach_m * reach_m) return;
     Shadow sh = MakeShadow(t, o, s0, reach_m);
     if (sh.bounds.intersects(region)) out.push_back(std::move(sh));
   };
