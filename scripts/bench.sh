@@ -375,7 +375,8 @@ section_volume() {
   cli_section "$out" "volume (vantage plan [--volume] --seed 1, then vantage check --volume)"
   local runs=() scene name mode flag
   for scene in ${VOLUME_SCENES:-examples/seed-lab/scene.yaml examples/office/scene.yaml}; do
-    name=$(basename "$(dirname "$scene")")
+    name=$(basename "$scene" .yaml)
+    [ "$name" = scene ] && name=$(basename "$(dirname "$scene")")
     for mode in samples volume; do
       flag=()
       [ "$mode" = volume ] && flag=(--volume)
