@@ -18,6 +18,8 @@
 #include "progress.hpp"
 #include "signals.hpp"
 #include "vantage/coverage/engine.hpp"
+#include "vantage/coverage/report.hpp"
+#include "vantage/coverage/volume.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
@@ -74,6 +76,7 @@ struct PlanArgs {
   std::string memory_limit;  // empty = planning::DefaultMemoryLimitBytes()
   bool progress = false;     // force the progress line even when not a terminal
   bool no_progress = false;
+  bool volume = false;  // elements are cells certified in full (coverage/volume.hpp)
 };
 
 // "4G", "512M", "1.5GiB", "800k", "123456789" (bytes); "0" = no limit.
@@ -166,7 +169,7 @@ void PrintText(const planning::PlanSummary& s, const PlanArgs& a, bool face) {
 void PrintJson(const planning::PlanSummary& s, const PlanArgs& a, bool face) {
   nlohmann::ordered_json j;
   j["method"] = s.method;
-  j["mode"] = face ? "face" : "points";
+  j["mode"] = face ? "face" : a.volume ? "volume" : "points";
   j["status"] = planning::ToString(s.status);
   j["cameras"] = s.cameras;
   j["lower_bound"] = s.lower_bound;
@@ -224,6 +227,24 @@ std::string SceneRelativeToLayout(const std::string& scene_path,
   return rel.empty() ? scene_abs.string() : rel.string();
 }
 
+// The volume figure of a sample plan (--objective margin): cells of the layout
+// certified in full (coverage/volume.hpp), as `vantage check --volume` counts.
+std::string VolumeNote(const geometry::Scene& scene, const coverage::CoverageOptions& co,
+                       const layout::Layout& layout, int k) {
+  try {
+    const coverage::CoverageEngine cells = coverage::MakeVolumeEngine(scene, co);
+    const size_t n = cells.roi().size();
+    const size_t certified =
+        coverage::AtLeastK(cells.VisibleMany(layout.Poses()), n, k).Count();
+    return Format(
+        "volume: %zu of %zu cells certified in full (the margin is of the "
+        "samples; plan --volume certifies every cell)",
+        certified, n);
+  } catch (const vantage::InputError& e) {
+    return std::string("volume: not certifiable: ") + e.what();
+  }
+}
+
 int RunPlan(const PlanArgs& a) {
   if (a.method != "setcover" && a.method != "paper")
     throw vantage::InputError(
@@ -240,9 +261,14 @@ int RunPlan(const PlanArgs& a) {
 
   const geometry::Scene scene = geometry::LoadScene(a.scene_path);
   const bool face = a.face || scene.requirements.face.enabled;
+  if (a.volume && face)
+    throw vantage::InputError(a.scene_path, 0, "--volume",
+                              "volume coverage is not for face mode (--face or the "
+                              "scene's requirements.face)");
   coverage::CoverageOptions co;
   co.threads = a.threads;
-  const coverage::CoverageEngine engine = coverage::MakeEngine(scene, co);
+  const coverage::CoverageEngine engine =
+      a.volume ? coverage::MakeVolumeEngine(scene, co) : coverage::MakeEngine(scene, co);
 
   std::unique_ptr<layout::StopToken> stop =
       a.time_limit_s > 0.0
@@ -310,6 +336,13 @@ int RunPlan(const PlanArgs& a) {
     }
   }
   line.Finish();
+  if (a.volume)
+    summary.notes.push_back(
+        "volume: the elements are the points' cells, each covered in full by one "
+        "camera (docs/coverage.md); the margin is beyond each cell's ball");
+  else if (!face && a.objective == "margin" && !summary.layout.cameras.empty())
+    summary.notes.push_back(
+        VolumeNote(scene, co, summary.layout, a.k > 0 ? a.k : scene.requirements.k));
 
   const auto print = [&] {
     if (a.json)
@@ -418,6 +451,10 @@ Verb AddPlanVerb(CLI::App& app) {
       ->type_name("SIZE");
   cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--volume", a->volume,
+                "cover the volume, not only the samples: every point's cell (the cube of "
+                "one grid step) covered in full by one camera (docs/coverage.md), as "
+                "`vantage check --volume` certifies it");
   cmd->add_flag("--progress", a->progress,
                 "show the progress line even when not a terminal");
   cmd->add_flag("--no-progress", a->no_progress, "never show the progress line");
