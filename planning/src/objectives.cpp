@@ -325,25 +325,47 @@ MarginReport MinMargin(const coverage::RoiSamples& roi, const geometry::FovLimit
     int camera, plane;
     double depth;
   };
-  std::vector<Entry> seen, all;
-  for (size_t i = 0; i < roi.size(); ++i) {
-    const Eigen::Vector3d p = roi.point(i);
-    seen.clear();
-    all.clear();
-    for (size_t c = 0; c < cams; ++c) {
-      const Eigen::Vector3d pc = rt[c] * (p - origin[c]);
-      int plane = -1;
-      const double m = InwardMargin(fov, pc, &plane);
-      const Entry e{m, static_cast<int>(c), plane, pc.x()};
-      all.push_back(e);
-      if (visible[c].Test(i)) seen.push_back(e);
-    }
-    auto by_margin = [](const Entry& a, const Entry& b) { return a.margin > b.margin; };
+  auto entry = [&](size_t c, size_t i) {
+    const Eigen::Vector3d pc = rt[c] * (roi.point(i) - origin[c]);
+    int plane = -1;
+    const double m = InwardMargin(fov, pc, &plane);
+    return Entry{m, static_cast<int>(c), plane, pc.x()};
+  };
+  // The margins of the cameras that see each point, gathered camera by camera
+  // over their visible sets (points x cameras would be quadratic in the room):
+  // CSR by point, cameras ascending within a point.
+  const size_t n = roi.size();
+  std::vector<uint32_t> start(n + 1, 0);
+  auto for_each_seen = [&](size_t c, auto&& f) {
+    const std::vector<uint64_t>& w = visible[c].words();
+    for (size_t b = 0; b < w.size(); ++b)
+      for (uint64_t h = w[b]; h; h &= h - 1) {
+        const size_t i = b * 64 + static_cast<size_t>(std::countr_zero(h));
+        if (i < n) f(i);
+      }
+  };
+  for (size_t c = 0; c < cams; ++c) for_each_seen(c, [&](size_t i) { ++start[i + 1]; });
+  for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<Entry> seen_all(start[n]);
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t c = 0; c < cams; ++c)
+      for_each_seen(c, [&](size_t i) { seen_all[fill[i]++] = entry(c, i); });
+  }
+  std::vector<Entry> all;
+  auto by_margin = [](const Entry& a, const Entry& b) { return a.margin > b.margin; };
+  for (size_t i = 0; i < n; ++i) {
+    const auto seen_begin = seen_all.begin() + start[i];
+    const auto seen_end = seen_all.begin() + start[i + 1];
     Entry binding{-std::numeric_limits<double>::infinity(), -1, -1, 0.0};
-    if (seen.size() >= static_cast<size_t>(k)) {
-      std::nth_element(seen.begin(), seen.begin() + (k - 1), seen.end(), by_margin);
-      binding = seen[k - 1];
-    } else if (all.size() >= static_cast<size_t>(k)) {
+    if (seen_end - seen_begin >= k) {
+      std::nth_element(seen_begin, seen_begin + (k - 1), seen_end, by_margin);
+      binding = *(seen_begin + (k - 1));
+    } else if (cams >= static_cast<size_t>(k)) {
+      // Short of k: the k-th best of every camera, capped at 0 (rare on a
+      // cover, so the full scan is affordable here).
+      all.clear();
+      for (size_t c = 0; c < cams; ++c) all.push_back(entry(c, i));
       std::nth_element(all.begin(), all.begin() + (k - 1), all.end(), by_margin);
       binding = all[k - 1];
       binding.margin = std::min(0.0, binding.margin);
