@@ -277,7 +277,7 @@ void RowGenerator::FitMemory(std::vector<uint32_t>* points) {
   auto need = [&](size_t new_rows) {
     const size_t rows = row_points_.size() + new_rows;
     const size_t nnz = nnz_so_far + static_cast<size_t>(degree * new_rows);
-    return SelectionMemory(rows, nnz, poses_.size());
+    return SelectionMemory(rows, nnz, poses_.size(), nnz <= o_.reduce_max_nnz);
   };
   const size_t want = need(points->size());
   result_.peak_bytes = std::max(result_.peak_bytes, want);
@@ -650,12 +650,15 @@ size_t DefaultMemoryLimitBytes() {
   return static_cast<size_t>(pages) * static_cast<size_t>(page) / 2;
 }
 
-size_t SelectionMemory(size_t rows, size_t nnz, size_t columns) {
-  // Per nonzero at the reduction's peak: the blocks and the assembled problem
-  // (4 B each), the reduction's copy, transpose and rebuilt output (4 B
-  // each), then the search's transpose and block lists (~2 B): 22 B. Plus the
+size_t SelectionMemory(size_t rows, size_t nnz, size_t columns, bool reduced) {
+  // Per nonzero: the blocks and the assembled problem (4 B each), the
+  // transposes of the search and the bound, the search's block lists and the
+  // growth slack of a round's per-candidate lists: ~22 B (measured peaks of
+  // the 10 x 10 room and the hall). The reduction's working copies (its
+  // input copy, transposes and rebuilt output) add ~12 B when it runs
+  // (measured on the 6 x 6 room: the peak jumps at "reduce"). Plus the
   // per-column and per-row state of the local search.
-  return nnz * 22 + columns * (8 * 3 + 16) + rows * (8 + 4 * 6);
+  return nnz * (reduced ? 34 : 22) + columns * (8 * 3 + 16) + rows * (8 + 4 * 6);
 }
 
 RowGenerationResult SelectByRowGeneration(const coverage::CoverageEngine& engine,

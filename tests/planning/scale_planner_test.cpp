@@ -208,8 +208,12 @@ TEST(SelectByRowGeneration, ValidateListsBadOptions) {
 }
 
 TEST(SelectionMemory, GrowsWithNonzeros) {
-  EXPECT_LT(SelectionMemory(100, 1000, 50), SelectionMemory(100, 100000, 50));
-  EXPECT_LT(SelectionMemory(100, 1000, 50), SelectionMemory(100000, 1000, 50));
+  EXPECT_LT(SelectionMemory(100, 1000, 50, true), SelectionMemory(100, 100000, 50, true));
+  EXPECT_LT(SelectionMemory(100, 1000, 50, true),
+            SelectionMemory(100000, 1000, 50, true));
+  // The reduction's copies cost extra.
+  EXPECT_LT(SelectionMemory(100, 100000, 50, false),
+            SelectionMemory(100, 100000, 50, true));
 }
 
 }  // namespace

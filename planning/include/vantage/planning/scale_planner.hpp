@@ -125,9 +125,10 @@ struct RowGenerationResult {
 };
 
 // Memory the selection needs for `rows` rows at `nnz` restricted nonzeros over
-// `columns` candidates (bytes): the sparse columns, their transpose, the local
-// search's per-row and per-column state and the reduction's copy.
-size_t SelectionMemory(size_t rows, size_t nnz, size_t columns);
+// `columns` candidates (bytes): the sparse columns, their transposes, the
+// local search's per-row and per-column state, and the reduction's copies when
+// `reduced` (the restricted problem is small enough to be reduced).
+size_t SelectionMemory(size_t rows, size_t nnz, size_t columns, bool reduced);
 
 // Receives each new best full cover (ascending candidate indices).
 using CandidateCoverSink = std::function<void(const std::vector<uint32_t>& chosen)>;
