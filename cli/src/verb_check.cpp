@@ -57,7 +57,7 @@ int RunCheck(const CheckArgs& a) {
     if (evaluation.volume) {
       const coverage::VolumeCounts& v = evaluation.volume->cells;
       std::snprintf(subtitle, sizeof subtitle,
-                    "; volume: %zu cells certified, %zu uncertain (X), %zu uncovered",
+                    "\nvolume: %zu cells certified, %zu uncertain (X), %zu uncovered",
                     v.covered, v.uncertain, v.uncovered);
       map.subtitle += subtitle;
       map.uncertain = evaluation.volume->uncertain;

@@ -358,7 +358,7 @@ void DrawLegend(cairo_t* cr, const Canvas& cv, const HeatMapOptions& o, int n_ma
                "  below k=" + std::to_string(o.k));
   if (!o.uncertain.empty()) {
     const double top = y;
-    swatch(Eigen::Vector3d(1.0, 1.0, 1.0), "X  uncertain cell");
+    swatch(Eigen::Vector3d(1.0, 1.0, 1.0), "X  an uncertain cell");
     SetColour(cr, kPurple);
     cairo_set_line_width(cr, 2.0);
     cairo_move_to(cr, x + 3.0, top + 3.0);
@@ -441,7 +441,9 @@ Canvas MakeCanvas(const geometry::Scene& scene, const coverage::RoiSamples& roi,
   cv.ppm = std::min(o.pixels_per_metre, kMaxImageSidePx / longest);
   double caption = 0.0;
   if (!o.title.empty()) caption += 20.0;
-  if (!o.subtitle.empty()) caption += 17.0;
+  if (!o.subtitle.empty())
+    caption += 17.0 * static_cast<double>(
+                          1 + std::count(o.subtitle.begin(), o.subtitle.end(), '\n'));
   cv.top = kTopPadPx + caption;
   cv.width = std::ceil(cv.left + cv.plot_w() + kRightPx);
   cv.height = std::ceil(std::max(cv.top + cv.plot_h() + kBottomPx, cv.top + 400.0));
@@ -473,7 +475,14 @@ void Draw(cairo_t* cr, const Canvas& cv, const geometry::Scene& scene,
     y += 20.0;
     cairo_set_font_size(cr, kFontPx);
   }
-  if (!o.subtitle.empty()) Text(cr, cv.left, y, o.subtitle, 0.0, 1.0);
+  // One line per '\n' of the subtitle.
+  for (size_t begin = 0; !o.subtitle.empty() && begin <= o.subtitle.size();) {
+    size_t end = o.subtitle.find('\n', begin);
+    if (end == std::string::npos) end = o.subtitle.size();
+    Text(cr, cv.left, y, o.subtitle.substr(begin, end - begin), 0.0, 1.0);
+    y += 17.0;
+    begin = end + 1;
+  }
 }
 
 }  // namespace

@@ -41,10 +41,11 @@ std::optional<ImageFormat> ImageFormatForPath(const std::string& path);
 
 struct HeatMapOptions {
   double pixels_per_metre = 150.0;  // PNG pixels (SVG/PDF points) per metre; > 0
-  int k = 1;              // required coverage: 0 < n < k is drawn as "below k"; >= 1
-  int n_max = 0;          // top of the colour scale; 0 = the largest n in the map
-  std::string title;      // first line of the caption; empty = none
-  std::string subtitle;   // second line (e.g. the numbers); empty = none
+  int k = 1;          // required coverage: 0 < n < k is drawn as "below k"; >= 1
+  int n_max = 0;      // top of the colour scale; 0 = the largest n in the map
+  std::string title;  // first line of the caption; empty = none
+  std::string
+      subtitle;  // under the title (e.g. the numbers), '\n' between lines; empty = none
   bool draw_room = true;  // room boxes and prisms; mesh triangles within the ROI's
                           // height range as a footprint
   bool draw_rails = true;
