@@ -20,15 +20,8 @@ using coverage::testing::PaperReducedFov;  // paper 001 eq. 5
 // The seed lab ROI; `with_room` adds furniture (a pillar, a cabinet, a table, a
 // shelf, a screen: 60 triangles) inside the ROI volume so rays are blocked.
 geometry::Scene SeedLab(bool with_room) {
-  geometry::Scene s;
-  s.name = "seed-lab";
+  geometry::Scene s = coverage::testing::SeedLab();
   s.source_path = "<bench>";
-  s.roi.step_m = 0.1;
-  geometry::RoiBox box;
-  box.min = {0.0, 0.0, 0.7};
-  box.max = {3.0, 3.5, 2.5};
-  s.roi.boxes.push_back(box);
-  s.camera.explicit_reduced = PaperReducedFov();
   if (with_room) {
     auto add = [&](const char* name, Eigen::Vector3d c, Eigen::Vector3d h, double yaw) {
       geometry::Box b;

@@ -24,6 +24,15 @@ CandidateGridOptions TinyGrid() {
   return g;
 }
 
+// A finer grid over the corner scene: enough candidates for several rounds.
+CandidateGridOptions CornerGrid() {
+  CandidateGridOptions g;
+  g.s_step_m = 0.3;
+  g.pitch_step_rad = DegToRad(10);
+  g.yaw_step_rad = DegToRad(10);
+  return g;
+}
+
 struct Instance {
   geometry::Scene scene;
   coverage::CoverageEngine engine;
@@ -112,11 +121,7 @@ TEST(SelectByRowGeneration, KCoverMeetsCappedDemandAndBoundHolds) {
 // A finer grid on the corner scene: more candidates than exhaustive search
 // handles, so the reference is the cover's validity and the bound's order.
 TEST(SelectByRowGeneration, CornerSceneFullCoverAndDeterministic) {
-  CandidateGridOptions grid;
-  grid.s_step_m = 0.3;
-  grid.pitch_step_rad = DegToRad(10);
-  grid.yaw_step_rad = DegToRad(10);
-  const Instance in = MakeInstance(testing::CornerScene(), grid, 1);
+  const Instance in = MakeInstance(testing::CornerScene(), CornerGrid(), 1);
   layout::StopToken stop;
   std::vector<std::vector<uint32_t>> covers;
   const RowGenerationResult a =
@@ -158,11 +163,7 @@ TEST(SelectByRowGeneration, StopsAtOnceWhenStopped) {
 // time-limited; and the same cover on a rerun (nothing timing-dependent
 // happens once the budget is gone at the first check).
 TEST(SelectByRowGeneration, OutOfTimeStillGivesAFullCover) {
-  CandidateGridOptions grid;
-  grid.s_step_m = 0.3;
-  grid.pitch_step_rad = DegToRad(10);
-  grid.yaw_step_rad = DegToRad(10);
-  const Instance in = MakeInstance(testing::CornerScene(), grid, 1);
+  const Instance in = MakeInstance(testing::CornerScene(), CornerGrid(), 1);
   layout::StopToken stop;
   RowGenerationOptions o = Quick(1);
   o.time_limit_s = 1e-9;
