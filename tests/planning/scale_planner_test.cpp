@@ -16,22 +16,16 @@ using coverage::Bitset;
 using geometry::DegToRad;
 using testing::Exhaustive;
 
-CandidateGridOptions TinyGrid() {
+CandidateGridOptions Grid(double s_step_m, double pitch_step_deg, double yaw_step_deg) {
   CandidateGridOptions g;
-  g.s_step_m = 1.0;
-  g.pitch_step_rad = DegToRad(30);
-  g.yaw_step_rad = DegToRad(40);
+  g.s_step_m = s_step_m;
+  g.pitch_step_rad = DegToRad(pitch_step_deg);
+  g.yaw_step_rad = DegToRad(yaw_step_deg);
   return g;
 }
-
+CandidateGridOptions TinyGrid() { return Grid(1.0, 30, 40); }
 // A finer grid over the corner scene: enough candidates for several rounds.
-CandidateGridOptions CornerGrid() {
-  CandidateGridOptions g;
-  g.s_step_m = 0.3;
-  g.pitch_step_rad = DegToRad(10);
-  g.yaw_step_rad = DegToRad(10);
-  return g;
-}
+CandidateGridOptions CornerGrid() { return Grid(0.3, 10, 10); }
 
 struct Instance {
   geometry::Scene scene;
