@@ -2,6 +2,7 @@ vantage_module(geometry SOURCES
   src/camera_model.cpp
   src/errors.cpp
   src/format.cpp
+  src/limits.cpp
   src/mesh_io.cpp
   src/pinhole.cpp
   src/pose.cpp

@@ -17,6 +17,7 @@
 
 #include "run_helpers.hpp"
 #include "vantage/coverage/tiled_visibility.hpp"
+#include "vantage/limits.hpp"
 #include "vantage/planning/colgen_bound.hpp"
 #include "vantage/planning/cover_bound.hpp"
 #include "vantage/planning/reduce.hpp"
@@ -618,12 +619,7 @@ std::string RowGenerationOptions::validate() const {
   return {};
 }
 
-size_t DefaultMemoryLimitBytes() {
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long page = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page <= 0) return size_t{4} << 30;
-  return static_cast<size_t>(pages) * static_cast<size_t>(page) / 2;
-}
+size_t DefaultMemoryLimitBytes() { return vantage::DefaultMemoryBudgetBytes(); }
 
 size_t SelectionMemory(size_t rows, size_t nnz, size_t columns) {
   // Blocks + the assembled problem + its transpose (4 B per nonzero each), the

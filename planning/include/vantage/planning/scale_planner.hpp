@@ -50,7 +50,8 @@ class MemoryLimitError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Half of the machine's physical memory (bytes): the default memory limit. A
+// vantage::DefaultMemoryBudgetBytes() (vantage/limits.hpp: half of the machine's
+// physical memory, less under ulimit -v/-d): the default memory limit. A
 // fixed share of installed RAM, not of what is free now, so that the same
 // input plans the same way from run to run.
 size_t DefaultMemoryLimitBytes();
