@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "checks.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/layout/layout_io.hpp"
@@ -79,7 +80,7 @@ Verb AddCheckVerb(CLI::App& app) {
       ->type_name("FILE");
   cmd->add_option("--k", args->k,
                   "required coverage (default: the scene's requirements.k)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_flag("--no-occlusion", args->no_occlusion,
                 "FOV test only, even when the scene asks for occlusion");
   return {cmd, [args] { return RunCheck(*args); }};

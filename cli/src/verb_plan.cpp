@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "checks.hpp"
 #include "progress.hpp"
 #include "signals.hpp"
 #include "vantage/coverage/engine.hpp"
@@ -22,6 +23,7 @@
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/layout_io.hpp"
+#include "vantage/limits.hpp"
 #include "vantage/planning/paper_pso.hpp"
 #include "vantage/planning/scale_planner.hpp"
 #include "vantage/planning/set_cover_planner.hpp"
@@ -238,6 +240,10 @@ int RunPlan(const PlanArgs& a) {
   if (a.time_limit_s < 0.0 || !std::isfinite(a.time_limit_s))
     throw vantage::InputError("", 0, "--time-limit", "must be >= 0 seconds");
 
+  // One budget for the planner and every size check of the inputs.
+  const size_t memory_limit = a.memory_limit.empty() ? planning::DefaultMemoryLimitBytes()
+                                                     : ParseMemorySize(a.memory_limit);
+  SetMemoryBudgetBytes(memory_limit);
   const geometry::Scene scene = geometry::LoadScene(a.scene_path);
   const bool face = a.face || scene.requirements.face.enabled;
   coverage::CoverageOptions co;
@@ -291,8 +297,7 @@ int RunPlan(const PlanArgs& a) {
                                      ? planning::RefineOptions::Objective::kMinMargin
                                      : planning::RefineOptions::Objective::kSumN;
     o.threads = a.threads;
-    o.memory_limit_bytes = a.memory_limit.empty() ? planning::DefaultMemoryLimitBytes()
-                                                  : ParseMemorySize(a.memory_limit);
+    o.memory_limit_bytes = memory_limit;
     if (std::string e = o.validate(); !e.empty())
       throw vantage::InputError("", 0, "plan options", e);
     // Checkpoints: each better grid cover is written (atomically) to the output
@@ -349,35 +354,36 @@ Verb AddPlanVerb(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "seed of every stochastic step")
       ->capture_default_str();
   cmd->add_option("--time-limit", a->time_limit_s,
-                  "stop after S seconds and keep the best complete layout (0 = none)");
+                  "stop after S seconds and keep the best complete layout (0 = none)")
+      ->check(NonNegative());
   cmd->add_option(
          "--s-step", a->s_step_m,
          Format("candidate grid step along the rails, m (%g)", kDefaults.grid.s_step_m))
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_option("--pitch-step", a->pitch_step_deg,
                   Format("candidate pitch step, deg (%g)",
                          RadToDeg(kDefaults.grid.pitch_step_rad)))
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_option(
          "--yaw-step", a->yaw_step_deg,
          Format("candidate yaw step, deg (%g)", RadToDeg(kDefaults.grid.yaw_step_rad)))
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_flag("--face", a->face,
                 "face coverage: every (point, direction) pair (paper eqs. 6-8)");
   cmd->add_option("--face-step", a->face_step_deg,
                   "face direction step, deg (default: the scene's)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_option("--face-goal-distance", a->face_goal_distance_m,
                   Format("face mode: only directions whose quadrotor goal this far ahead "
                          "of the face stays over the ROI, m (%g, the paper's; 0 = every "
                          "direction)",
                          kDefaults.face_goal_distance_m))
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_option("--face-test", a->face_test,
                   "3d (face inside the 3-D FOV) or horizontal (the paper's test)")
       ->capture_default_str();
   cmd->add_option("--k", a->k, "required coverage (default: the scene's requirements.k)")
-      ->check(CLI::PositiveNumber);
+      ->check(AtLeast(1));
   cmd->add_option("--log", a->log_path, "write progress events as JSON lines to FILE")
       ->type_name("FILE");
   cmd->add_flag("--json", a->json, "print the summary as JSON");
@@ -395,29 +401,30 @@ Verb AddPlanVerb(CLI::App& app) {
                 "s (%g); it stops earlier when the count meets the bound or "
                 "stops improving",
                 kDefaults.ilp_time_limit_s))
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_option("--bound-time-limit", a->bound_time_limit_s,
                   Format("budget of the continuous bound's ILP, s (%g)",
                          kDefaults.bound_time_limit_s))
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_option("--bound-s-step", a->bound_s_step_m,
                   "state cells of the continuous bound: s step, m (default: --s-step)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_option(
          "--bound-pitch-step", a->bound_pitch_step_deg,
          "state cells of the continuous bound: pitch step, deg (default: --pitch-step)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_option(
          "--bound-yaw-step", a->bound_yaw_step_deg,
          "state cells of the continuous bound: yaw step, deg (default: --yaw-step)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   cmd->add_option("--memory-limit", a->memory_limit,
                   "memory the plan may use, e.g. 4G or 512M (default: half the machine's "
                   "RAM; 0 = no limit); the planner refuses up front, saying what it "
                   "needs, rather than run out")
       ->type_name("SIZE");
-  cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", a->threads,
+                  Format("worker threads (0 = all cores, at most %d)", kMaxThreads))
+      ->check(Between(0, kMaxThreads));
   cmd->add_flag("--progress", a->progress,
                 "show the progress line even when not a terminal");
   cmd->add_flag("--no-progress", a->no_progress, "never show the progress line");

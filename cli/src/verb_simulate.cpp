@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "checks.hpp"
 #include "fusion_argument.hpp"
 #include "signals.hpp"
 #include "vantage/errors.hpp"
@@ -171,7 +172,7 @@ Verb AddSimulateVerb(CLI::App& app) {
       ->type_name("FILE");
   cmd->add_option("--duration", a->duration_s,
                   "simulated seconds (default: the path's duration + 2 s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_option("--seed", a->seed, "seed of camera phases, depth noise, IMU drift")
       ->capture_default_str();
   cmd->add_option("--fusion", a->fusion, "paper or kalman")->capture_default_str();
@@ -186,16 +187,16 @@ Verb AddSimulateVerb(CLI::App& app) {
                   "fusion/control rate, Hz (the Crazyflie setpoint rate)")
       ->capture_default_str();
   cmd->add_option("--stand", a->stand_s, "stand time of the paper path, s")
-      ->check(CLI::PositiveNumber)
+      ->check(Positive())
       ->capture_default_str();
   cmd->add_option("--goal-filter-hz", a->goal_filter_hz,
                   "rate at which eq. 9's w = 0.98 applies, Hz (time constant "
                   "1 / (rate (1 - w)): 0.5 s at 100 Hz, 1.7 s at 30 Hz)")
-      ->check(CLI::PositiveNumber)
+      ->check(Positive())
       ->capture_default_str();
   cmd->add_option("--max-speed", a->max_speed_mps,
                   "horizontal speed limit of the controller, m/s (0: none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(NonNegative())
       ->capture_default_str();
   cmd->add_option("--calibration-error", a->calibration_error,
                   "extrinsic calibration error per camera, uniform within +-DEG on yaw, "

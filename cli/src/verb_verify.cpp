@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "checks.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
@@ -72,18 +73,18 @@ Verb AddVerifyVerb(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print the report as JSON");
   cmd->add_option("--angle-tol-deg", args->angle_deg,
                   "yaw/pitch tolerance (default: the scene camera's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_option("--roll-tol-deg", args->roll_deg,
                   "extra roll tolerance on top of the angle one (default: the scene's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_option("--translation-tol-m", args->translation_m,
                   "position tolerance, m (default: the scene's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   cmd->add_flag("--no-occlusion", args->no_occlusion,
                 "coverage by the FOV test only, even when the scene asks for occlusion");
   cmd->add_option("--max-regions", args->max_regions,
                   "uncovered regions listed (default 20)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   return {cmd, [args] { return RunVerify(*args); }};
 }
 

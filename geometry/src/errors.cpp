@@ -10,9 +10,12 @@ std::string Format(const std::string& file, int line, const std::string& field,
   // Appends one piece at a time: GCC 12 warns (-Wrestrict, a false positive) on
   // chained operator+ here.
   std::string out;
-  out.append(file);
-  if (line > 0) out.append(":").append(std::to_string(line));
-  out.append(": ");
+  // Without a file (a command-line value) the message starts at the field.
+  if (!file.empty() || line > 0) {
+    out.append(file);
+    if (line > 0) out.append(":").append(std::to_string(line));
+    out.append(": ");
+  }
   if (!field.empty()) out.append(field).append(": ");
   out.append(problem);
   return out;

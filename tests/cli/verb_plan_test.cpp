@@ -122,14 +122,14 @@ int SignalAndWait(pid_t pid, int signal) {
   return status;
 }
 
-// SIGINT once a complete cover exists (the local search follows greedy's
-// cover): a clean stop with that cover written.
-TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
+// SIGINT (or SIGTERM) once a complete cover exists (the local search follows
+// greedy's cover): a clean stop with that cover written.
+void ExpectCleanStopOn(int signal, const TempDir& dir_) {
   const std::string layout = dir_ / "out/stopped.json", out = dir_ / "plan.out";
   const pid_t pid = StartSeedLabPlan(layout, dir_ / "plan.jsonl", out);
   ASSERT_GE(pid, 0);
   ASSERT_TRUE(WaitForPhase(dir_ / "plan.jsonl", "search")) << ReadFile(out);
-  const int status = SignalAndWait(pid, SIGINT);
+  const int status = SignalAndWait(pid, signal);
   ASSERT_NE(status, -1);
   ASSERT_TRUE(WIFEXITED(status)) << ReadFile(out);
   const std::string text = ReadFile(out);
@@ -146,6 +146,48 @@ TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) {
     ++files;
   }
   EXPECT_EQ(files, 1);
+}
+
+TEST_F(Plan, SigintStopsWithTheBestCompleteLayout) { ExpectCleanStopOn(SIGINT, dir_); }
+
+// SIGTERM (kill, a service manager, a CI timeout) is the same graceful stop.
+TEST_F(Plan, SigtermStopsWithTheBestCompleteLayout) { ExpectCleanStopOn(SIGTERM, dir_); }
+
+// Thread counts beyond what TBB can start are refused (no crash), with the
+// limit in the message, exit 2 and nothing written.
+TEST_F(Plan, TooManyThreadsAreRefused) {
+  const std::string layout = dir_ / "out/threads.json";
+  const CliResult r = RunVantage(
+      {"plan", SeedLabScene(), "-o", layout, "--threads", "100000", "--no-progress"},
+      dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--threads: must be <= 256 (got 100000)"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(layout));
+}
+
+// Range errors state the bound, not the type's whole range (a 309-digit number),
+// and an option's error starts at the option (no leading ": ").
+TEST_F(Plan, RangeErrorsStateTheBound) {
+  const std::string layout = dir_ / "out/range.json";
+  const struct {
+    std::vector<std::string> args;
+    std::string message;
+  } cases[] = {
+      {{"--k", "0"}, "--k: must be >= 1 (got 0)"},
+      {{"--s-step", "-1"}, "--s-step: must be > 0 (got -1)"},
+      {{"--time-limit", "-1"}, "--time-limit: must be >= 0 (got -1)"},
+      {{"--method", "simplex"}, "--method: unknown method (got simplex"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"plan", scene_path_, "-o", layout, "--no-progress"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const CliResult r = RunVantage(args, dir_);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find("179769"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(layout));
+  }
 }
 
 // A run killed outright (SIGKILL: no handler runs) still leaves the checkpoint of

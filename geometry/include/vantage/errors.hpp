@@ -9,7 +9,8 @@
 namespace vantage {
 
 // Thrown for invalid user input (scene, layout, as-built files, CLI values).
-// `line` is 1-based; 0 means "no line information" and is omitted from what().
+// `line` is 1-based; 0 means "no line information" and is omitted from what(),
+// as is the file when empty (a command-line value: "--k: must be >= 1 (got 0)").
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, std::string field, std::string problem);
