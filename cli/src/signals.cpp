@@ -10,10 +10,12 @@ namespace {
 
 std::atomic<layout::StopToken*> g_stop{nullptr};
 std::atomic<int> g_count{0};
-struct sigaction g_previous;
+struct sigaction g_previous_int;
+struct sigaction g_previous_term;
 
 // Async-signal-safe: lock-free atomics, write(2) and _exit(2) only.
-void OnSigint(int) {
+// SIGTERM (kill, a service manager, a CI timeout) stops as gracefully as SIGINT.
+void OnSigint(int signal) {
   const int n = g_count.fetch_add(1) + 1;
   if (n == 1) {
     if (layout::StopToken* stop = g_stop.load()) stop->RequestStop();
@@ -24,7 +26,7 @@ void OnSigint(int) {
   } else {
     static const char msg[] = "\nvantage: interrupted\n";
     [[maybe_unused]] ssize_t w = write(2, msg, sizeof msg - 1);
-    _exit(130);
+    _exit(128 + signal);
   }
 }
 
@@ -38,11 +40,13 @@ ScopedStopOnSigint::ScopedStopOnSigint(layout::StopToken* stop) {
   action.sa_handler = OnSigint;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &action, &g_previous);
+  sigaction(SIGINT, &action, &g_previous_int);
+  sigaction(SIGTERM, &action, &g_previous_term);
 }
 
 ScopedStopOnSigint::~ScopedStopOnSigint() {
-  sigaction(SIGINT, &g_previous, nullptr);
+  sigaction(SIGINT, &g_previous_int, nullptr);
+  sigaction(SIGTERM, &g_previous_term, nullptr);
   g_stop.store(nullptr);
 }
 

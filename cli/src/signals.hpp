@@ -1,13 +1,13 @@
 #pragma once
-// Ctrl-C handling for long verbs: the first SIGINT asks the running optimiser to
-// stop (StopToken::RequestStop, it then returns its best complete result), a
-// second one exits at once (status 130).
+// Ctrl-C handling for long verbs: the first SIGINT or SIGTERM asks the running
+// optimiser to stop (StopToken::RequestStop, it then returns its best complete
+// result), a second one exits at once (status 128 + the signal: 130 or 143).
 
 #include "vantage/layout/progress.hpp"
 
 namespace vantage::cli {
 
-// Installs the SIGINT handler for the lifetime of the object, forwarding to
+// Installs the SIGINT and SIGTERM handler for the lifetime of the object, forwarding to
 // `stop` (which must outlive it); restores the previous handler afterwards.
 // One at a time (a process-wide resource).
 class ScopedStopOnSigint {
@@ -17,7 +17,7 @@ class ScopedStopOnSigint {
   ScopedStopOnSigint(const ScopedStopOnSigint&) = delete;
   ScopedStopOnSigint& operator=(const ScopedStopOnSigint&) = delete;
 
-  // True once a SIGINT arrived.
+  // True once a SIGINT or SIGTERM arrived.
   static bool interrupted();
 };
 
