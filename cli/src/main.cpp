@@ -1,6 +1,9 @@
 // `vantage <verb> ...`: registers the verbs, parses, runs the chosen one and turns
 // errors into exit codes (see verbs.hpp).
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <utility>
@@ -12,6 +15,25 @@
 #ifndef VANTAGE_VERSION
 #define VANTAGE_VERSION "unknown"
 #endif
+
+namespace {
+
+// A verb's output lost on the way (a full disk, a closed pipe: `> /dev/full`)
+// must not look like success: flush both streams and check them.
+int CheckedStdout(int code) {
+  errno = 0;
+  std::cout.flush();
+  const bool flushed = std::fflush(stdout) == 0;
+  if (flushed && !std::ferror(stdout) && std::cout.good()) return code;
+  const int error = errno;
+  std::cerr << "vantage: stdout: cannot write the output"
+            << (error != 0 ? std::string(" (") + std::strerror(error) + ")" : "") << "\n";
+  return code == vantage::cli::kExitOk || code == vantage::cli::kExitNotMet
+             ? vantage::cli::kExitBadInput
+             : code;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace vantage::cli;
@@ -38,7 +60,7 @@ int main(int argc, char** argv) {
   for (const Verb& verb : verbs) {
     if (!verb.command->parsed()) continue;
     try {
-      return verb.run();
+      return CheckedStdout(verb.run());
     } catch (const vantage::InputError& e) {
       std::cerr << e.what() << "\n";
       return kExitBadInput;

@@ -2,6 +2,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
 
 #include "cli_runner.hpp"
 
@@ -38,6 +41,23 @@ TEST(Main, HelpExitsZeroAndListsTheVerbs) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.out, HasSubstr("validate"));
   EXPECT_THAT(r.out, HasSubstr("check"));
+}
+
+// Output that cannot be written (a full disk) is not a success: `validate` to
+// /dev/full exits 2 and says so; the same run to a file exits 0.
+TEST(Main, UnwritableStdoutExitsNonZero) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const TempDir dir("vantage_cli_full");
+  const std::string scene =
+      std::string(VANTAGE_SOURCE_DIR) + "/examples/seed-lab/scene.yaml";
+  const std::string err = dir / "err.txt";
+  const std::string command = ShellQuote(VANTAGE_CLI) + " validate " + ShellQuote(scene) +
+                              " >/dev/full 2>" + ShellQuote(err);
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_THAT(ReadFile(err), HasSubstr("vantage: stdout: cannot write the output"));
+  EXPECT_EQ(RunVantage({"validate", scene}, dir).exit_code, 0);
 }
 
 }  // namespace
