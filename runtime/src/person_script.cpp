@@ -12,6 +12,8 @@
 #include "option_errors.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/detail/yaml_reader.hpp"
+#include "vantage/limits.hpp"
+#include "vantage/runtime/metrics.hpp"
 
 namespace vantage::runtime {
 
@@ -276,6 +278,14 @@ PersonScriptSpec PaperExperimentScript(const Eigen::Vector2d& lo,
   return spec;
 }
 
+double MaxScriptDurationS() {
+  // A LogRow, its CSV line (~400 characters) and ~16 metric samples per tick.
+  constexpr double kBytesPerTick = sizeof(LogRow) + 400.0 + 16.0 * sizeof(double);
+  constexpr double kMaxControlRateHz = 500.0;
+  const size_t ticks = BudgetCount(static_cast<size_t>(kBytesPerTick));
+  return ticks == SIZE_MAX ? INFINITY : static_cast<double>(ticks) / kMaxControlRateHz;
+}
+
 namespace {
 
 using geometry::detail::Map;
@@ -314,7 +324,12 @@ PersonAction ParseAction(const Value& v) {
   if (const auto w = m.Get("walk_to")) {
     if (!w->node().IsSequence() || w->node().size() != 2) w->FailGot("expected [x, y]");
     const double speed_mps = speed ? speed->Positive() : 0.0;
-    return PersonAction::WalkTo(w->Vec2(), speed_mps);
+    const Eigen::Vector2d xy = w->Vec2();
+    if (!(xy.cwiseAbs().maxCoeff() <= kMaxCoordinateM))
+      w->Fail("must lie within +-" + geometry::detail::Num(kMaxCoordinateM) +
+              " m (got [" + geometry::detail::Num(xy.x()) + ", " +
+              geometry::detail::Num(xy.y()) + "])");
+    return PersonAction::WalkTo(xy, speed_mps);
   }
   if (const auto yaw = m.Get("turn_to_deg"))
     return PersonAction::TurnTo(DegToRad(yaw->Number()));
@@ -324,6 +339,30 @@ PersonAction ParseAction(const Value& v) {
   if (side != "left" && side != "right") h.FailGot("expected left or right");
   return PersonAction::RaiseHand(side == "left" ? Side::kLeft : Side::kRight,
                                  hold ? hold->NumberAtLeast(0.0) : 1.0);
+}
+
+// Refuses a script longer than MaxScriptDurationS(), naming the first action
+// whose end passes it (found by bisection over prefixes of the script).
+void CheckDuration(const PersonScriptSpec& spec, const std::vector<Value>& actions) {
+  const double limit = MaxScriptDurationS();
+  auto duration_of = [&](size_t n) {
+    PersonScriptSpec prefix = spec;
+    prefix.actions.resize(n);
+    return PersonScript(prefix).duration_s();
+  };
+  const double total = duration_of(spec.actions.size());
+  if (total <= limit) return;
+  size_t lo = 0, hi = spec.actions.size();  // duration_of(lo) <= limit < of(hi)
+  while (hi - lo > 1) {
+    const size_t mid = lo + (hi - lo) / 2;
+    (duration_of(mid) <= limit ? lo : hi) = mid;
+  }
+  actions[hi - 1].Fail(
+      "the script would last " + geometry::detail::Num(total) + " s, over the limit of " +
+      geometry::detail::Num(limit) + " s (the memory budget " +
+      FormatBytes(static_cast<double>(MemoryBudgetBytes())) +
+      " at 500 log rows per simulated second; check stand_s, hold_s, speed_mps and "
+      "turn_rate_deg_s)");
 }
 
 PersonScriptSpec ParseRoot(const Source& source, const YAML::Node& root) {
@@ -349,10 +388,16 @@ PersonScriptSpec ParseRoot(const Source& source, const YAML::Node& root) {
     const Map b(*body, {"height_m"}, kStyle);
     if (const auto h = b.Get("height_m")) ScaleBody(h->Positive(), &spec.body);
   }
-  if (const auto actions = m.Get("actions"))
-    for (const Value& a : actions->List()) spec.actions.push_back(ParseAction(a));
+  if (!(spec.start_xy.cwiseAbs().maxCoeff() <= kMaxCoordinateM))
+    start->Fail("x and y must lie within +-" + geometry::detail::Num(kMaxCoordinateM) +
+                " m (got " + geometry::detail::Num(spec.start_xy.x()) + ", " +
+                geometry::detail::Num(spec.start_xy.y()) + ")");
+  std::vector<Value> action_values;
+  if (const auto actions = m.Get("actions")) action_values = actions->List();
+  for (const Value& a : action_values) spec.actions.push_back(ParseAction(a));
   const std::string problem = spec.validate();
   if (!problem.empty()) throw InputError(source.file, 0, "script", problem);
+  CheckDuration(spec, action_values);
   return spec;
 }
 

@@ -568,6 +568,16 @@ std::string SimulationOptions::validate() const {
   detail::OptionErrors errors;
   std::ostringstream& err = errors.stream();
   errors.NonNegative("duration_s", duration_s);
+  // The log grows by one row per control tick: the budget's limit at this rate.
+  if (const double max_s = MaxScriptDurationS() * 500.0 / tracker.control_rate_hz;
+      duration_s > max_s)
+    err << "duration_s must be <= " << max_s << " s at " << tracker.control_rate_hz
+        << " Hz, the memory budget's limit (got " << duration_s << "); ";
+  // The paper path stands 9 times.
+  else if (duration_s == 0.0 && path_file.empty() && !script && 9.0 * stand_s > max_s)
+    err << "stand_s must be <= " << max_s / 9.0 << " s (9 stands of the paper path at "
+        << tracker.control_rate_hz << " Hz, the memory budget's limit; got " << stand_s
+        << "); ";
   errors.InRange("camera_rate_hz", camera_rate_hz, 0.0, 30.0, "(0, 30]");
   if (image_width < 16 || image_height < 12 || image_width > 4096 || image_height > 4096)
     err << "image size must be within 16x12..4096x4096 (got " << image_width << "x"

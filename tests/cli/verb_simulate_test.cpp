@@ -117,6 +117,14 @@ TEST_F(Simulate, BadInputExitsTwoAndWritesNothing) {
   const CliResult path = RunVantage(with("--path", bad_path), dir_);
   EXPECT_EQ(path.exit_code, 2);
   EXPECT_THAT(path.err, HasSubstr("bad.yaml:3"));
+  // A script that would never end (or outgrow the memory) is refused up front.
+  WriteFile(bad_path, "start: {x: 1.0, y: 1.75}\nactions:\n  - stand_s: 1e308\n");
+  const CliResult forever = RunVantage(with("--path", bad_path), dir_);
+  EXPECT_EQ(forever.exit_code, 2);
+  EXPECT_THAT(forever.err, HasSubstr("bad.yaml:3: actions[0]: the script would last"));
+  const CliResult duration = RunVantage(with("--duration", "1e308"), dir_);
+  EXPECT_EQ(duration.exit_code, 2);
+  EXPECT_THAT(duration.err, HasSubstr("duration_s must be <="));
   std::vector<std::string> missing = Args(out);
   for (std::string& a : missing)
     if (a == layout_path_) a = dir_ / "missing.json";

@@ -325,4 +325,34 @@ TEST(PersonScript, LoadsFromAFile) {
 }
 
 }  // namespace
+// Scripts that would run (nearly) forever or outgrow the memory budget are
+// refused at the action that passes the limit, which the message states.
+TEST(PersonScript, RefusesScriptsLongerThanTheBudgetAllows) {
+  const std::string head = "start: {x: 0.5, y: 1.75}\nactions:\n  - stand_s: 1\n";
+  for (const std::string action :
+       {"  - stand_s: 1e308\n", "  - raise_hand: right\n    hold_s: 1e308\n",
+        "  - walk_to: [2, 0.6]\n    speed_mps: 1e-300\n", "  - stand_s: 1e6\n"}) {
+    const std::string e = ErrorOf(head + action);
+    EXPECT_EQ(e.rfind("bad.yaml:4: actions[1]: the script would last", 0), 0u) << e;
+    EXPECT_NE(e.find("over the limit of"), std::string::npos) << e;
+  }
+  const std::string turn = ErrorOf(
+      "start: {x: 0.5, y: 1.75}\nturn_rate_deg_s: 1e-300\nactions:\n"
+      "  - turn_to_deg: 90\n");
+  EXPECT_EQ(turn.rfind("bad.yaml:4: actions[0]: the script would last", 0), 0u) << turn;
+  EXPECT_NE(turn.find("turn_rate_deg_s"), std::string::npos) << turn;
+  // A limit that is not reached: the same script with short stands parses.
+  EXPECT_EQ(ErrorOf(head + "  - stand_s: 100\n"), "");
+  EXPECT_GT(MaxScriptDurationS(), 3600.0);  // an hour fits any budget above ~1 GiB
+}
+
+TEST(PersonScript, RefusesPositionsFarOutsideAnyRoom) {
+  const std::string e =
+      ErrorOf("start: {x: 0.5, y: 1.75}\nactions:\n  - walk_to: [1e6, 0.6]\n");
+  EXPECT_EQ(
+      e, "bad.yaml:3: actions[0].walk_to: must lie within +-10000 m (got [1e+06, 0.6])");
+  const std::string start = ErrorOf("start: {x: 1e20, y: 1.75}\n");
+  EXPECT_EQ(start.rfind("bad.yaml:1: start: x and y must lie within", 0), 0u) << start;
+}
+
 }  // namespace vantage::runtime

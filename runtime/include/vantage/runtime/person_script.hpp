@@ -102,6 +102,11 @@ class PersonScript {
   std::vector<Segment> segments_;
 };
 
+// The longest simulated time the memory budget (vantage/limits.hpp) holds at
+// the highest control rate (500 Hz: one log row, its CSV line and metric samples
+// per tick), s.
+double MaxScriptDurationS();
+
 // The paper 001 experiment (Fig. 15) inside the area [area_min, area_max] (floor
 // xy, m): stand points near the middle of each side facing inwards, visited in
 // turn, then the centre, turning to pi/2, -pi, pi/2, 0 and finishing at pi/2;
@@ -127,6 +132,10 @@ PersonScriptSpec PaperExperimentScript(const Eigen::Vector2d& area_min,
 // Numbers are plain YAML numbers (a quoted "1" is text and rejected); every key
 // at most once. Throws vantage::InputError (`file:line: field: problem (got
 // X)`, unknown keys with a "did you mean") on bad input.
+//
+// Resource limits (docs/resources.md): positions within +-kMaxCoordinateM, and
+// the whole script (stands, holds, walks at their speed, turns at the turn
+// rate) at most MaxScriptDurationS(); the action that passes it is named.
 PersonScriptSpec LoadPersonScript(const std::string& path);
 PersonScriptSpec ParsePersonScript(const std::string& yaml_text,
                                    const std::string& name_for_messages);
