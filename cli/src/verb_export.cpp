@@ -74,6 +74,17 @@ int RunExport(const ExportArgs& a) {
                                                         : layout::ToJson(layout));
     return kExitOk;
   }
+  const size_t max_cameras =
+      *format == report::ExportFormat::kPdf   ? report::kMaxPdfCameras
+      : *format == report::ExportFormat::kSvg ? report::kMaxSvgCameras
+                                              : SIZE_MAX;
+  if (layout.cameras.size() > max_cameras)
+    throw vantage::InputError(a.layout_path, 0, "cameras",
+                              std::string("the ") + report::ToString(*format) +
+                                  " export draws at most " + std::to_string(max_cameras) +
+                                  " cameras (got " +
+                                  std::to_string(layout.cameras.size()) +
+                                  "); export csv or json, or split the layout by room");
   report::ExportLayout(scene, layout, *format, a.output, options);
   std::cerr << "wrote " << a.output << " (" << report::ToString(*format) << ", "
             << layout.cameras.size() << " cameras"

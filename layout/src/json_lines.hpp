@@ -40,6 +40,11 @@ class JsonLineIndex {
   std::optional<DuplicateKey> duplicate_;
 };
 
+// Byte offset of the first '[' or '{' (outside strings) nested deeper than
+// `max_depth`; nullopt when none is. Linear, no allocation: run it before
+// parsing, whose cost (and JsonLineIndex's paths) grow with the depth.
+std::optional<size_t> FirstTooDeep(const std::string& text, int max_depth);
+
 // 1-based line of byte offset `byte` (0-based) in `text`.
 int LineOfByte(const std::string& text, size_t byte);
 

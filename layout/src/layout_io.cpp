@@ -19,6 +19,7 @@
 #include "vantage/geometry/detail/yaml_reader.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/atomic_file.hpp"
+#include "vantage/limits.hpp"
 
 namespace vantage::layout {
 namespace {
@@ -184,6 +185,10 @@ PlacedCamera ReadCamera(const Reader& r, const json& v, const std::string& path)
   PlacedCamera camera;
   camera.id = r.String(r.Required(v, path, "id"), path + ".id");
   if (camera.id.empty()) r.Fail(path + ".id", "empty camera id");
+  if (camera.id.size() > kMaxIdLength)
+    r.Fail(path + ".id", "camera id longer than " + std::to_string(kMaxIdLength) +
+                             " characters (got " + std::to_string(camera.id.size()) +
+                             ")");
   camera.position = r.Vector3(r.Required(v, path, "position"), path + ".position");
   camera.orientation.yaw =
       DegToRad(r.Number(r.Required(v, path, "yaw_deg"), path + ".yaw_deg"));
@@ -294,6 +299,10 @@ std::string JoinNumberArrays(const std::string& text) {
 
 Layout FromJson(const std::string& text, const std::string& name,
                 const geometry::Scene* scene) {
+  if (const std::optional<size_t> at = detail::FirstTooDeep(text, kMaxNestingDepth))
+    throw InputError(name, detail::LineOfByte(text, *at), "nesting",
+                     "arrays and objects nested deeper than the limit of " +
+                         std::to_string(kMaxNestingDepth) + " levels");
   json doc;
   try {
     doc = json::parse(text);
@@ -359,6 +368,12 @@ Layout LoadLayout(const std::string& path, const geometry::Scene* scene) {
     throw InputError(path, 0, "", "is a folder, not a layout file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the layout file");
+  if (const auto size = std::filesystem::file_size(path, ec);
+      !ec && size > MaxInputFileBytes())
+    throw InputError(path, 0, "",
+                     "the layout file is larger than the limit of " +
+                         FormatBytes(static_cast<double>(MaxInputFileBytes())) +
+                         " (got " + FormatBytes(static_cast<double>(size)) + ")");
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(path, 0, "", "cannot read the layout file");

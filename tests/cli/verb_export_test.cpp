@@ -74,6 +74,24 @@ TEST_F(Export, SvgAndPdfFilesByExtension) {
   EXPECT_THAT(r.err, HasSubstr("3 pages"));
 }
 
+// A drawing's cost grows with the square of its cameras: a PDF beyond its limit
+// is refused at once with the limit and the way out, exit 2, nothing written.
+TEST_F(Export, TooManyCamerasForADrawingAreRefused) {
+  std::vector<layout::RailCameraState> states;
+  for (int i = 0; i <= static_cast<int>(report::kMaxPdfCameras); ++i)
+    states.push_back({"wall", {0.5 + 0.01 * i, DegToRad(30.0), 0.0}});
+  const std::string many = dir_ / "many.json", pdf = dir_ / "many.pdf";
+  layout::SaveLayout(layout::LayoutFromRailStates(scene_, states), many);
+  const CliResult r = RunVantage({"export", scene_path_, many, "-o", pdf}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, StartsWith(many + ": cameras: the pdf export draws at most 100 "
+                                       "cameras (got 101)"));
+  EXPECT_FALSE(std::filesystem::exists(pdf));
+  EXPECT_EQ(
+      RunVantage({"export", scene_path_, many, "-o", dir_ / "many.csv"}, dir_).exit_code,
+      0);
+}
+
 TEST_F(Export, BadInputExitsTwoAndWritesNothing) {
   const std::string png = dir_ / "plan.png";
   CliResult r = RunVantage({"export", scene_path_, layout_path_, "-o", png}, dir_);

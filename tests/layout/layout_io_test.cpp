@@ -290,6 +290,28 @@ TEST(LayoutIo, OutOfRangeValuesAreRejected) {
   EXPECT_THAT(e.problem(), HasSubstr("got 95"));
 }
 
+// Sizes a drawing or the parser cannot afford are refused with the limit: a
+// 100 000-character camera id, 100 000 nested arrays in metadata (whose paths
+// alone took 2.9 GB).
+TEST(LayoutIo, OverlongIdsAndDeepNestingAreRefused) {
+  std::string text =
+      Replace(kGood, "\"id\": \"cam2\"", "\"id\": \"" + std::string(100000, 'x') + "\"");
+  InputError e = ErrorOf(text);
+  EXPECT_EQ(e.field(), "cameras[1].id");
+  EXPECT_EQ(e.line(), 13);  // kGood's cam2 id line
+  EXPECT_THAT(e.problem(), HasSubstr("longer than 128 characters (got 100000)"));
+  text = Replace(kGood, "\"cameras\"",
+                 "\"metadata\": {\"stats\":\n" + std::string(100000, '[') +
+                     std::string(100000, ']') + "},\n  \"cameras\"");
+  e = ErrorOf(text);
+  EXPECT_EQ(e.field(), "nesting");
+  EXPECT_EQ(e.line(), 6);
+  EXPECT_THAT(e.problem(), HasSubstr("deeper than the limit of 64 levels"));
+  // Brackets inside strings do not count; 64 levels are fine.
+  EXPECT_NO_THROW(FromJson(
+      Replace(kGood, "\"l-room.yaml\"", "\"" + std::string(100, '[') + "\""), "ok.json"));
+}
+
 TEST(LayoutIo, DuplicateIdsPointAtTheSecond) {
   const std::string text = Replace(kGood, "\"id\": \"cam2\"", "\"id\": \"cam1\"");
   const InputError e = ErrorOf(text);

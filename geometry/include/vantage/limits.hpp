@@ -40,6 +40,9 @@ inline constexpr int kMaxNestingDepth = 64;
 // |coordinate| of any position in a scene, m (a building is well below 10 km).
 inline constexpr double kMaxCoordinateM = 1e4;
 
+// Characters of an id (camera, rail): it is printed on drawings and sheets.
+inline constexpr size_t kMaxIdLength = 128;
+
 // Input files (scene, layout, as-built, person script, recording index) are read
 // whole: at most this share of the budget, and never more than 1 GiB.
 size_t MaxInputFileBytes();

@@ -89,6 +89,13 @@ struct ExportOptions {
   std::string validate() const;  // empty = OK
 };
 
+// The drawings' limits (docs/resources.md): every camera gets a label placed
+// against the others, and the PDF a mounting sheet whose location map shows all
+// of them, so their cost grows with the square of the count. Larger layouts:
+// the CSV (linear) or split rooms.
+inline constexpr size_t kMaxSvgCameras = 2000;
+inline constexpr size_t kMaxPdfCameras = 100;
+
 // The CSV text (header + one row per camera, '.' decimals, RFC 4180 quoting).
 std::string ExportCsv(const geometry::Scene& scene, const layout::Layout& layout);
 
