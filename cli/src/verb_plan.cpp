@@ -19,11 +19,13 @@
 #include "progress.hpp"
 #include "signals.hpp"
 #include "vantage/coverage/engine.hpp"
+#include "vantage/coverage/face.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/layout_io.hpp"
 #include "vantage/limits.hpp"
+#include "vantage/planning/candidates.hpp"
 #include "vantage/planning/paper_pso.hpp"
 #include "vantage/planning/scale_planner.hpp"
 #include "vantage/planning/set_cover_planner.hpp"
@@ -226,6 +228,31 @@ std::string SceneRelativeToLayout(const std::string& scene_path,
   return rel.empty() ? scene_abs.string() : rel.string();
 }
 
+// Face mode keeps one bitset over every face element per candidate: refuse up
+// front, naming the step that sets the count, when they cannot fit the budget.
+void CheckFaceMemory(const geometry::Scene& scene, const coverage::CoverageEngine& engine,
+                     const planning::SetCoverPlanOptions& o, bool step_from_cli) {
+  const double step = o.face_direction_step_rad > 0.0
+                          ? o.face_direction_step_rad
+                          : scene.requirements.face.direction_step_rad;
+  planning::CandidateGridOptions grid = o.grid;
+  if (o.face_test == coverage::FaceFovTest::kHorizontal) grid.single_pitch = true;
+  const double elements =
+      static_cast<double>(coverage::CountFaceElements(engine.roi(), step));
+  const double candidates = static_cast<double>(planning::CountCandidates(scene, grid));
+  const double bytes =
+      elements * (candidates / 8.0 + static_cast<double>(kFaceElementBytes));
+  if (o.memory_limit_bytes == 0 || bytes <= static_cast<double>(o.memory_limit_bytes))
+    return;
+  throw vantage::InputError(
+      step_from_cli ? "" : scene.source_path, 0,
+      step_from_cli ? "--face-step" : "requirements.face.direction_step_deg",
+      Format("%g deg gives %.4g face elements x %.4g candidates, about %s, over the "
+             "memory limit of %s: use a coarser step (or raise --memory-limit)",
+             RadToDeg(step), elements, candidates, FormatBytes(bytes).c_str(),
+             FormatBytes(static_cast<double>(o.memory_limit_bytes)).c_str()));
+}
+
 int RunPlan(const PlanArgs& a) {
   if (a.method != "setcover" && a.method != "paper")
     throw vantage::InputError(
@@ -307,6 +334,7 @@ int RunPlan(const PlanArgs& a) {
       saved.scene = SceneRelativeToLayout(a.scene_path, a.output);
       layout::SaveLayout(saved, a.output);
     };
+    if (face) CheckFaceMemory(scene, engine, o, a.face_step_deg > 0.0);
     try {
       summary = planning::PlanSetCover(scene, engine, o, *stop, sink, checkpoint);
     } catch (const planning::MemoryLimitError& e) {

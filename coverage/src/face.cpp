@@ -7,7 +7,10 @@
 #include <utility>
 
 #include "vantage/coverage/fov.hpp"
+#include "vantage/errors.hpp"
+#include "vantage/geometry/format.hpp"
 #include "vantage/geometry/units.hpp"
+#include "vantage/limits.hpp"
 
 namespace vantage::coverage {
 
@@ -35,27 +38,60 @@ double FaceAngle(const Eigen::Vector2d& face_xy, double psi_p,
   return WrapDifference(psi_p, DirectionToCamera(face_xy, camera_xy));
 }
 
+namespace {
+
+using geometry::Num;
+
+// round(2 pi / step) when the step divides 2 pi, else ceil (as a double: a tiny
+// step's count does not fit size_t).
+double DirectionCount(double step) {
+  const double turns = 2.0 * geometry::kPi / step;
+  const double rounded = std::round(turns);
+  return std::abs(turns - rounded) <= 1e-9 * turns ? rounded : std::ceil(turns);
+}
+
+std::vector<Eigen::Vector2d> Columns(const RoiSamples& roi) {
+  std::vector<Eigen::Vector2d> xy;
+  if (roi.is_grid()) {
+    std::map<std::pair<int, int>, bool> seen;
+    for (size_t i = 0; i < roi.size(); ++i)
+      if (seen.emplace(std::make_pair(roi.ijk[i].x(), roi.ijk[i].y()), true).second)
+        xy.emplace_back(roi.x[i], roi.y[i]);
+  } else {
+    std::map<std::pair<float, float>, bool> seen;
+    for (size_t i = 0; i < roi.size(); ++i)
+      if (seen.emplace(std::make_pair(roi.x[i], roi.y[i]), true).second)
+        xy.emplace_back(roi.x[i], roi.y[i]);
+  }
+  return xy;
+}
+
+}  // namespace
+
+size_t CountFaceElements(const RoiSamples& roi, double step) {
+  const double n = DirectionCount(step) * static_cast<double>(Columns(roi).size());
+  return n >= 1.8e19 ? SIZE_MAX : static_cast<size_t>(n);
+}
+
 FaceElements MakeFaceElements(const RoiSamples& roi, double step, double height_m) {
   if (!(step > 0.0) || !std::isfinite(step))
     throw std::invalid_argument("MakeFaceElements: direction step must be > 0");
   FaceElements f;
   f.height_m = height_m;
-  const double turns = 2.0 * geometry::kPi / step;
-  const double rounded = std::round(turns);
-  const size_t n = static_cast<size_t>(
-      std::abs(turns - rounded) <= 1e-9 * turns ? rounded : std::ceil(turns));
-  for (size_t k = 0; k < n; ++k) f.psi.push_back(static_cast<double>(k) * step);
-  if (roi.is_grid()) {
-    std::map<std::pair<int, int>, bool> seen;
-    for (size_t i = 0; i < roi.size(); ++i)
-      if (seen.emplace(std::make_pair(roi.ijk[i].x(), roi.ijk[i].y()), true).second)
-        f.xy.emplace_back(roi.x[i], roi.y[i]);
-  } else {
-    std::map<std::pair<float, float>, bool> seen;
-    for (size_t i = 0; i < roi.size(); ++i)
-      if (seen.emplace(std::make_pair(roi.x[i], roi.y[i]), true).second)
-        f.xy.emplace_back(roi.x[i], roi.y[i]);
-  }
+  f.xy = Columns(roi);
+  const double n = DirectionCount(step);
+  const double elements = n * static_cast<double>(f.xy.size());
+  if (const size_t limit = BudgetCount(kFaceElementBytes);
+      elements > static_cast<double>(limit))
+    throw InputError("", 0, "face direction step",
+                     Num(geometry::RadToDeg(step)) + " deg gives " + Num(elements) +
+                         " face elements (" + Num(n) + " directions x " +
+                         std::to_string(f.xy.size()) + " columns), over the limit of " +
+                         std::to_string(limit) + " for the memory budget " +
+                         FormatBytes(static_cast<double>(MemoryBudgetBytes())) +
+                         ": use a coarser step");
+  for (size_t k = 0; k < static_cast<size_t>(n); ++k)
+    f.psi.push_back(static_cast<double>(k) * step);
   return f;
 }
 

@@ -22,6 +22,7 @@
 #include "vantage/errors.hpp"
 #include "vantage/geometry/detail/yaml_reader.hpp"
 #include "vantage/geometry/units.hpp"
+#include "vantage/limits.hpp"
 
 namespace vantage::geometry {
 namespace {
@@ -175,7 +176,7 @@ Rail ParseRail(const Value& v) {
     if (!height)
       vertices.Fail(
           "vertices are [x, y]: give the rail's `height`, or [x, y, z] vertices");
-    const double z = height->Number();
+    const double z = height->Coordinate();
     for (const Value& item : items) {
       if (item.node().IsSequence() && item.node().size() == 3)
         item.Fail("mixes [x, y, z] with [x, y] vertices (got a list of 3 items)");
@@ -232,12 +233,35 @@ Rail ParseRail(const Value& v) {
       shortest = std::min(shortest, len);
     }
   }
+  // An edge that turns back along the previous one (180 deg) has no inward side
+  // between them: the rail would mount cameras over itself.
+  for (size_t i = 1; i + 1 < p.size(); ++i) {
+    const Eigen::Vector2d a = (p[i] - p[i - 1]).head<2>(),
+                          b = (p[i + 1] - p[i]).head<2>();
+    if (a.norm() > 0.0 && b.norm() > 0.0 &&
+        a.dot(b) <= -(1.0 - 1e-9) * a.norm() * b.norm())
+      items[i + 1].Fail("the rail doubles back on itself at vertex " + std::to_string(i) +
+                        " (edges " + std::to_string(i - 1) + " and " + std::to_string(i) +
+                        " are opposite)");
+  }
   double corner_zone = 0.05;
-  if (auto cz = m.Get("corner_zone_m")) {
-    corner_zone = cz->NumberAtLeast(0.0);
-    if (!(corner_zone < 0.5 * shortest))
-      cz->Fail("must be < half the shortest edge, or corner zones overlap (got " +
-               Num(corner_zone) + ", shortest edge " + Num(shortest) + " m)");
+  std::optional<Value> corner_value = m.Get("corner_zone_m");
+  if (corner_value) corner_zone = corner_value->NumberAtLeast(0.0);
+  if (!(corner_zone < 0.5 * shortest)) {
+    if (corner_value)
+      corner_value->Fail(
+          "must be < half the shortest edge, or corner zones overlap (got " +
+          Num(corner_zone) + ", shortest edge " + Num(shortest) + " m)");
+    // The default zone: the short edge is the problem.
+    for (size_t i = 1; i <= p.size(); ++i) {
+      const size_t j = i % p.size();
+      if (j == 0 && !closed) break;
+      const double len = (p[j] - p[i - 1]).head<2>().norm();
+      if (len == shortest)
+        items[j].Fail("edge " + std::to_string(i - 1) + " is " + Num(len) +
+                      " m long, shorter than twice the corner zone (corner_zone_m " +
+                      Num(corner_zone) + " m): corner zones would overlap");
+    }
   }
   return Rail(id, std::move(p), closed, inward, corner_zone);
 }
@@ -367,6 +391,44 @@ void CheckOctomapHeader(const Value& file, const std::string& path, bool binary)
               Quoted(first) + ")");
 }
 
+// Grid cells per axis of the shapes' bounding box (what SampleRoi walks);
+// zero when the ROI has no boxes or polygons (an OctoMap only).
+Eigen::Vector3d GridCells(const RoiSpec& roi) {
+  if (roi.boxes.empty() && roi.polygons.empty()) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (const RoiBox& b : roi.boxes) {
+    lo = lo.cwiseMin(b.min);
+    hi = hi.cwiseMax(b.max);
+  }
+  for (const RoiPolygon& poly : roi.polygons) {
+    for (const Eigen::Vector2d& xy : poly.xy) {
+      lo.head<2>() = lo.head<2>().cwiseMin(xy);
+      hi.head<2>() = hi.head<2>().cwiseMax(xy);
+    }
+    lo.z() = std::min(lo.z(), poly.z_min);
+    hi.z() = std::max(hi.z(), poly.z_max);
+  }
+  Eigen::Vector3d cells;
+  for (int a = 0; a < 3; ++a)
+    cells[a] = std::floor((hi[a] - lo[a]) / roi.step_m + 1e-9) + 1.0;
+  return cells;
+}
+
+// Refuses, at `step`, a grid with more points than the memory budget holds at
+// kRoiPointBytes each.
+void CheckRoiSize(const RoiSpec& roi, const Value& step) {
+  const Eigen::Vector3d cells = GridCells(roi);
+  const double points = cells.prod();
+  const size_t limit = BudgetCount(kRoiPointBytes);
+  if (points > static_cast<double>(limit))
+    step.Fail("the ROI grid would have " + Num(points) + " points (" + Num(cells.x()) +
+              " x " + Num(cells.y()) + " x " + Num(cells.z()) + "), over the limit of " +
+              std::to_string(limit) + " for the memory budget " +
+              FormatBytes(static_cast<double>(MemoryBudgetBytes())) + " at " +
+              std::to_string(kRoiPointBytes) + " B per point (got step " +
+              Num(roi.step_m) + " m): use a coarser step");
+}
+
 RoiSpec ParseRoi(const Value& v) {
   const Map m(v, {"step", "boxes", "polygons", "exclude", "octomap"});
   RoiSpec roi;
@@ -416,10 +478,11 @@ RoiSpec ParseRoi(const Value& v) {
   }
   if (roi.boxes.empty() && roi.polygons.empty() && !roi.octomap_file)
     v.Fail("empty region of interest: give at least one of boxes, polygons or octomap");
+  CheckRoiSize(roi, m.Need("step"));
   return roi;
 }
 
-Requirements ParseRequirements(const Value& v) {
+Requirements ParseRequirements(const Value& v, const RoiSpec& roi) {
   const Map m(v, {"k", "occlusion", "face"});
   Requirements r;
   if (auto k = m.Get("k")) {
@@ -433,9 +496,22 @@ Requirements ParseRequirements(const Value& v) {
     r.face.enabled = fm.Has("enabled") ? fm.Need("enabled").Bool() : true;
     if (auto a = fm.Get("max_angle_deg"))
       r.face.max_angle_rad = DegToRad(a->NumberIn(0.0, 90.0, true, " deg"));
-    if (auto s = fm.Get("direction_step_deg"))
-      r.face.direction_step_rad = DegToRad(s->NumberIn(0.0, 180.0, true, " deg"));
-    if (auto h = fm.Get("height")) r.face.height_m = h->Number();
+    if (auto s = fm.Get("direction_step_deg")) {
+      const double step_deg = s->NumberIn(0.0, 180.0, true, " deg");
+      r.face.direction_step_rad = DegToRad(step_deg);
+      // Face elements: (at most) every grid column x every direction.
+      const Eigen::Vector3d cells = GridCells(roi);
+      const double elements = std::ceil(360.0 / step_deg) * cells.x() * cells.y();
+      const size_t limit = BudgetCount(kFaceElementBytes);
+      if (elements > static_cast<double>(limit))
+        s->Fail("gives up to " + Num(elements) + " face elements (" +
+                Num(std::ceil(360.0 / step_deg)) + " directions x " +
+                Num(cells.x() * cells.y()) + " columns), over the limit of " +
+                std::to_string(limit) + " for the memory budget " +
+                FormatBytes(static_cast<double>(MemoryBudgetBytes())) + " (got " +
+                Num(step_deg) + " deg): use a coarser step");
+    }
+    if (auto h = fm.Get("height")) r.face.height_m = h->Coordinate();
   }
   return r;
 }
@@ -465,7 +541,8 @@ Scene ParseRoot(const Source& source, const YAML::Node& root) {
   scene.camera = ParseCamera(m.Need("camera"));
   if (auto b = m.Get("bounds")) scene.bounds = ParseBounds(*b);
   scene.roi = ParseRoi(m.Need("roi"));
-  if (auto r = m.Get("requirements")) scene.requirements = ParseRequirements(*r);
+  if (auto r = m.Get("requirements"))
+    scene.requirements = ParseRequirements(*r, scene.roi);
   return scene;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "vantage/errors.hpp"
+#include "vantage/limits.hpp"
 
 namespace vantage::geometry::detail {
 namespace {
@@ -175,18 +176,39 @@ std::vector<double> Value::Numbers(size_t n) const {
   return out;
 }
 
+// Positions, sizes and ranges of a scene lie within +-kMaxCoordinateM
+// (vantage/limits.hpp): larger ones are typos, and sizes derived from them
+// (rail length, grid points) would not fit in memory.
+void Value::CheckCoordinates(const std::vector<double>& v) const {
+  for (double x : v)
+    if (!(std::abs(x) <= kMaxCoordinateM)) {
+      std::string got;
+      for (double y : v) got.append(got.empty() ? "" : ", ").append(Num(y));
+      Fail("must lie within +-" + Num(kMaxCoordinateM) + " m (got [" + got + "])");
+    }
+}
+
 Eigen::Vector3d Value::Vec3() const {
   const auto v = Numbers(3);
+  CheckCoordinates(v);
   return {v[0], v[1], v[2]};
 }
 
 Eigen::Vector2d Value::Vec2() const {
   const auto v = Numbers(2);
+  CheckCoordinates(v);
   return {v[0], v[1]};
+}
+
+double Value::Coordinate() const {
+  const double v = Number();
+  CheckCoordinates({v});
+  return v;
 }
 
 std::pair<double, double> Value::Range(bool strict) const {
   const auto v = Numbers(2);
+  CheckCoordinates(v);
   if (strict ? !(v[0] < v[1]) : !(v[0] <= v[1]))
     Fail(std::string("the range is empty: the first value must be ") +
          (strict ? "<" : "<=") + " the second (got [" + Num(v[0]) + ", " + Num(v[1]) +

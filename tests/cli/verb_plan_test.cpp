@@ -166,6 +166,27 @@ TEST_F(Plan, TooManyThreadsAreRefused) {
   EXPECT_FALSE(std::filesystem::exists(layout));
 }
 
+// Sizes the memory budget cannot hold are refused before anything is built:
+// face elements from a tiny --face-step, an ROI grid from a tiny step.
+TEST_F(Plan, FaceStepAndRoiStepBeyondTheBudgetAreRefused) {
+  const std::string layout = dir_ / "out/face.json";
+  CliResult r = RunVantage({"plan", scene_path_, "-o", layout, "--face", "--face-step",
+                            "1e-9", "--no-progress"},
+                           dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_EQ(r.err.rfind("--face-step: 1e-09 deg gives", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("over the memory limit of"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(layout));
+  const std::string fine = dir_ / "fine.yaml";
+  WriteFile(fine, Replace(PillarSceneText(), "step: 0.1", "step: 0.001"));
+  r = RunVantage({"plan", fine, "-o", layout, "--memory-limit", "1G", "--no-progress"},
+                 dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_EQ(r.err.rfind(fine + ":22: roi.step: the ROI grid would have", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("memory budget 1.0 GiB"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(layout));
+}
+
 // Range errors state the bound, not the type's whole range (a 309-digit number),
 // and an option's error starts at the option (no leading ": ").
 TEST_F(Plan, RangeErrorsStateTheBound) {

@@ -11,6 +11,7 @@
 
 #include "vantage/errors.hpp"
 #include "vantage/geometry/units.hpp"
+#include "vantage/limits.hpp"
 
 namespace vantage::geometry {
 namespace {
@@ -706,4 +707,41 @@ TEST(LoadScene, MissingFileAndRelativePaths) {
 }
 
 }  // namespace
+// --- Resource limits (docs/resources.md) ---------------------------------------
+
+TEST(SceneErrors, CoordinatesBeyondTheLimitAreRefusedWhereTheyAre) {
+  ExpectErrorAt("[[0, 0], [4, 0], [4, 3]]", "[[0, 0], [1e6, 0]]", "rails[0].vertices[1]",
+                "must lie within +-10000 m (got [1e+06, 0])");
+  ExpectErrorAt("[[0, 0], [4, 0], [4, 3]]", "[[0, 0], [1e20, 0], [1e20, 1e20]]",
+                "rails[0].vertices[1]", "must lie within +-10000 m (got [1e+20, 0])");
+  ExpectErrorAt("height: 2.5", "height: -1e308", "rails[0].height",
+                "must lie within +-10000 m (got [-1e+308])");
+  ExpectErrorAt("max: [4, 3, 2]", "max: [1e308, 3, 2]", "roi.boxes[0].max",
+                "must lie within +-10000 m");
+}
+
+TEST(SceneErrors, RailThatDoublesBackOrHasAnEdgeInsideItsCornerZones) {
+  ExpectErrorAt("[[0, 0], [4, 0], [4, 3]]", "[[0, 0], [4, 0], [1, 0]]",
+                "rails[0].vertices[2]", "doubles back on itself at vertex 1");
+  // The default corner zone (0.05 m) applies as a given one does.
+  ExpectErrorAt("[[0, 0], [4, 0], [4, 3]]", "[[0, 0], [4, 0], [4, 1e-12]]",
+                "rails[0].vertices[2]", "shorter than twice the corner zone");
+}
+
+TEST(SceneErrors, RoiGridBeyondTheMemoryBudgetIsRefusedAtTheStep) {
+  SetMemoryBudgetBytes(size_t{64} << 20);  // 524 288 points at 128 B
+  const std::string text = Replace(kBase, "step: 0.1", "step: 0.01");
+  ExpectError(text, "roi.step", LineOf(text, "step: 0.01"),
+              "the ROI grid would have 1.82259e+07 points (401 x 301 x 151), over the "
+              "limit of 524288 for the memory budget 64.0 MiB");
+  EXPECT_NO_THROW(ParseScene(kBase, "t.yaml"));  // 41 x 31 x 16 points fit
+  const std::string face =
+      std::string(kBase) + "requirements:\n  face:\n    direction_step_deg: 1e-6\n";
+  ExpectError(face, "requirements.face.direction_step_deg",
+              LineOf(face, "direction_step_deg"),
+              "face elements (3.6e+08 directions x 1271 columns), over the limit of "
+              "2097152");
+  SetMemoryBudgetBytes(DefaultMemoryBudgetBytes());
+}
+
 }  // namespace vantage::geometry

@@ -40,6 +40,14 @@ inline constexpr int kMaxNestingDepth = 64;
 // |coordinate| of any position in a scene, m (a building is well below 10 km).
 inline constexpr double kMaxCoordinateM = 1e4;
 
+// Memory of one ROI grid point while it is sampled, sorted and packed, and in
+// the per-point state of a plan (coordinates, indices, counters), bytes.
+inline constexpr size_t kRoiPointBytes = 128;
+
+// Per-element state of a face plan besides the candidates' sets (required and
+// covered bits, counters, the selection's row state), bytes.
+inline constexpr size_t kFaceElementBytes = 32;
+
 // Characters of an id (camera, rail): it is printed on drawings and sheets.
 inline constexpr size_t kMaxIdLength = 128;
 

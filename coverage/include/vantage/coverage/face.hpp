@@ -35,6 +35,7 @@
 #include "vantage/coverage/roi.hpp"
 #include "vantage/geometry/camera_model.hpp"
 #include "vantage/geometry/pose.hpp"
+#include "vantage/limits.hpp"
 
 namespace vantage::coverage {
 
@@ -56,8 +57,14 @@ struct FaceElements {
 // k * direction_step_rad for k = 0 .. N-1, N = round(2 pi / step) when the step
 // divides 2 pi (within 1e-9 relative), else ceil(2 pi / step).
 // Precondition: direction_step_rad > 0 (throws std::invalid_argument).
+// Throws vantage::InputError (field "face direction step") when the elements
+// would not fit the memory budget (vantage/limits.hpp) at kFaceElementBytes each.
 FaceElements MakeFaceElements(const RoiSamples& roi, double direction_step_rad,
                               double height_m);
+
+// What MakeFaceElements would make, counted without allocating: distinct
+// columns x directions. Precondition: direction_step_rad > 0.
+size_t CountFaceElements(const RoiSamples& roi, double direction_step_rad);
 
 // The elements a face-following quadrotor can serve without leaving the area
 // (paper 001, "Optimization using only environmental cameras": the condition is

@@ -88,10 +88,15 @@ class Value {
   std::vector<Value> List(size_t min_items = 0) const;
   // A list of exactly n numbers.
   std::vector<double> Numbers(size_t n) const;
+  // Vec3, Vec2, Coordinate and Range are positions or sizes: every number
+  // within +-kMaxCoordinateM (vantage/limits.hpp), else Fail.
   Eigen::Vector3d Vec3() const;
   Eigen::Vector2d Vec2() const;
+  double Coordinate() const;
   // [lo, hi] with lo <= hi (lo < hi when `strict`).
   std::pair<double, double> Range(bool strict) const;
+  // Fails unless every |x| <= kMaxCoordinateM.
+  void CheckCoordinates(const std::vector<double>& v) const;
 
  private:
   const Source* source_;
