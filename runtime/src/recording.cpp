@@ -12,9 +12,12 @@
 #include <stdexcept>
 
 #include "vantage/errors.hpp"
+#include "vantage/geometry/format.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/atomic_file.hpp"
+#include "vantage/limits.hpp"
 #include "vantage/runtime/metrics.hpp"
+#include "vantage/runtime/person_script.hpp"
 
 namespace vantage::runtime {
 namespace {
@@ -373,6 +376,13 @@ Recording LoadRecording(const std::string& dir) {
         << " s (got " << f.timestamp_s << ")";
       r.Fail("t", p.str());
     }
+    // The replay logs every control tick up to the last frame: the memory
+    // budget's limit on simulated time (person_script.hpp) bounds t.
+    if (const double max_t = MaxScriptDurationS(); f.timestamp_s > max_t)
+      r.Fail("t", "must be <= " + geometry::Num(max_t) +
+                      " s, the replay's limit for the memory budget " +
+                      FormatBytes(static_cast<double>(MemoryBudgetBytes())) + " (got " +
+                      geometry::Num(f.timestamp_s) + ")");
     last_time[k] = f.timestamp_s;
     f.file = r.String(v, "file", "");
     const fs::path image = fs::path(dir) / f.file;

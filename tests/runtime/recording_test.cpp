@@ -216,6 +216,11 @@ TEST_F(RecordingTest, BadIndexLinesGiveFileAndLine) {
       StartsWith(index + ":3: t:"));
   EXPECT_THAT(with_line(2, "{\"camera\": 0, \"t\": 0.3, \"file\": \"cam-0/none.pgm\"}"),
               StartsWith(index + ":3: file:"));
+  // A time the replay's log could not hold (it logs every tick up to it).
+  EXPECT_THAT(with_line(2, "{\"camera\": 0, \"t\": 1e9, \"file\": \"cam-0/000001.pgm\"}"),
+              StartsWith(index + ":3: t: must be <= "));
+  EXPECT_THAT(with_line(2, "{\"camera\": 0, \"t\": 1e9, \"file\": \"cam-0/000001.pgm\"}"),
+              HasSubstr("s, the replay's limit for the memory budget"));
   EXPECT_THAT(with_line(0, "{\"format\": \"other\", \"version\": 1, \"cameras\": []}"),
               StartsWith(index + ":1: format:"));
   WriteLines(index, good);
