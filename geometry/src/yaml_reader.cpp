@@ -42,7 +42,10 @@ std::string Quoted(const std::string& s) {
   return "\"" + (s.size() > kMax ? s.substr(0, kMax) + "..." : s) + "\"";
 }
 
-bool IsQuoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
+// Text, not a number or a flag: quoted ("57", tag "!") or tagged `!!str 57`.
+bool IsQuoted(const YAML::Node& n) {
+  return n.IsScalar() && (n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str");
+}
 
 std::string Describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -77,7 +80,12 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 YAML::Node LoadYaml(const std::string& text, const std::string& file,
                     const std::string& syntax_prefix, const std::string& other_prefix) {
   try {
-    return YAML::Load(text);
+    // One document per file: a second one (after `---`) would be ignored.
+    std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1)
+      throw InputError(file, LineOf(docs[1].Mark(), 0), "",
+                       "a second YAML document (after ---): a file holds one document");
+    return docs.empty() ? YAML::Node() : docs[0];
   } catch (const YAML::ParserException& e) {
     throw InputError(file, LineOf(e.mark, 0), "", syntax_prefix + e.msg);
   } catch (const YAML::Exception& e) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "vantage/geometry/pinhole.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/asbuilt.hpp"
+#include "vantage/limits.hpp"
 
 namespace vantage::layout {
 namespace {
@@ -229,13 +231,40 @@ const AsBuiltCamera* AsBuilt::Find(const std::string& id) const {
   return nullptr;
 }
 
+// Free-form YAML: no key twice in one map, nested at most kMaxNestingDepth deep.
+void CheckFreeForm(const std::string& file, const YAML::Node& node,
+                   const std::string& path, int depth) {
+  const int line = node.Mark().line + 1;
+  if (depth > kMaxNestingDepth)
+    throw vantage::InputError(file, line, path,
+                              "nested deeper than the limit of " +
+                                  std::to_string(kMaxNestingDepth) + " levels");
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i)
+      CheckFreeForm(file, node[i], path + "[" + std::to_string(i) + "]", depth + 1);
+  } else if (node.IsMap()) {
+    std::map<std::string, int> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      const std::string name = key.IsScalar() ? key.Scalar() : "?";
+      const int key_line = key.Mark().line + 1;
+      const auto [at, fresh] = seen.emplace(name, key_line);
+      if (!fresh)
+        throw vantage::InputError(
+            file, key_line, path + "." + name,
+            "duplicate key (first given on line " + std::to_string(at->second) + ")");
+      CheckFreeForm(file, it->second, path + "." + name, depth + 1);
+    }
+  }
+}
+
 AsBuilt ParseAsBuilt(const std::string& text, const std::string& name_for_messages) {
   const geometry::detail::Source source{name_for_messages, ""};
   const std::string& file = source.file;
   const YAML::Node root = geometry::detail::LoadYaml(
       text, file, "not valid YAML/JSON: ", "not valid YAML/JSON: ");
   if (!root.IsDefined() || root.IsNull())
-    throw vantage::InputError(file, 0, "",
+    throw vantage::InputError(file, 1, "",
                               "the file is empty (expected a map with cameras)");
   const Value top(&source, root, "", 1);
   AsBuilt out;
@@ -252,7 +281,9 @@ AsBuilt ParseAsBuilt(const std::string& text, const std::string& name_for_messag
     }
     if (key == "frame") frame = ParseFrame(value);
     if (key == "cameras") cameras = value;
-    // metadata: free-form (tool, date, operator...), kept out of the poses.
+    // metadata: free-form (tool, date, operator...), kept out of the poses, but
+    // a key given twice is still an error (YAML keeps one silently).
+    if (key == "metadata") CheckFreeForm(file, value.node(), "metadata", 1);
   }
   if (!cameras) top.Fail("missing key: cameras");
   const std::vector<Value> items = cameras->List();

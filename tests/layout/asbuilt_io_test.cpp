@@ -211,7 +211,19 @@ INSTANTIATE_TEST_SUITE_P(
     Malformed, AsBuiltErrors,
     ::testing::Values(
         BadCase{"syntax", "cameras:\n  - id: a\n    position: [1, 2\n", "ab.yaml:"},
-        BadCase{"empty", "", "ab.yaml: the file is empty"},
+        BadCase{"empty", "", "ab.yaml:1: the file is empty"},
+        BadCase{"duplicate metadata key",
+                "metadata:\n  tool: a\n  stats: {n: 1, n: 2}\n  tool: b\n"
+                "cameras: []\n",
+                "ab.yaml:3: metadata.stats.n: duplicate key (first given on line 3)"},
+        BadCase{"second document",
+                "cameras:\n  - {id: a, position: [0, 0, 0], yaw_pitch_roll_deg: [0, 0, "
+                "0]}\n---\ncameras: []\n",
+                "ab.yaml:4: a second YAML document (after ---)"},
+        BadCase{"str tag is text",
+                "cameras:\n  - {id: a, position: [!!str 57, 0, 0], yaw_pitch_roll_deg: "
+                "[0, 0, 0]}\n",
+                "ab.yaml:2: cameras[0].position[0]: expected a number"},
         BadCase{"no cameras", "version: 1\n", "ab.yaml:1: missing key: cameras"},
         BadCase{"empty list", "cameras: []\n", "cameras: expected at least one camera"},
         BadCase{"version", "version: 2\ncameras: []\n",
