@@ -63,18 +63,121 @@ bool InRoiShapes(const geometry::RoiSpec& roi, const Eigen::Vector3d& p, double 
   return false;
 }
 
-// Exclusions and room solids are closed; tol makes the surface decision robust.
-bool Removed(const geometry::Scene& scene, const Eigen::Vector3d& p, double tol) {
-  for (const auto& b : scene.roi.exclusions)
-    if (InBox(b, p, tol)) return true;
-  for (const auto& b : scene.room.boxes)
-    if (InBox(b, p, tol)) return true;
-  for (const auto& q : scene.room.prisms)
-    if (p.z() >= q.z_min - tol && p.z() <= q.z_max + tol &&
-        InPolygon(q.xy, p.head<2>(), tol))
-      return true;
-  return false;
-}
+// Exclusions and room solids (boxes, prisms) are closed; tol makes the surface
+// decision robust. Indexed by a uniform xy grid of their bounding boxes, so a
+// point tests only the solids near it (a room with 300 000 boxes validated in
+// minutes when every point tested every box).
+class Solids {
+ public:
+  Solids(const geometry::Scene& scene, double tol) : scene_(scene), tol_(tol) {
+    for (size_t i = 0; i < scene.roi.exclusions.size(); ++i)
+      Add({Kind::kExclusion, i}, BoxBounds(scene.roi.exclusions[i]));
+    for (size_t i = 0; i < scene.room.boxes.size(); ++i)
+      Add({Kind::kBox, i}, BoxBounds(scene.room.boxes[i]));
+    for (size_t i = 0; i < scene.room.prisms.size(); ++i) {
+      Bounds b;
+      for (const auto& v : scene.room.prisms[i].xy) {
+        b.lo = b.lo.cwiseMin(v);
+        b.hi = b.hi.cwiseMax(v);
+      }
+      Add({Kind::kPrism, i}, b);
+    }
+    BuildGrid();
+  }
+
+  bool Contains(const Eigen::Vector3d& p) const {
+    if (solids_.empty()) return false;
+    const Eigen::Vector2d q = p.head<2>();
+    if (!((q.array() >= lo_.array()).all() && (q.array() <= hi_.array()).all()))
+      return false;
+    for (size_t s : big_)
+      if (Hit(solids_[s], p)) return true;
+    for (size_t s : cells_[Cell(q)])
+      if (Hit(solids_[s], p)) return true;
+    return false;
+  }
+
+ private:
+  enum class Kind { kExclusion, kBox, kPrism };
+  struct Ref {
+    Kind kind;
+    size_t index;
+  };
+  struct Bounds {
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY);
+    Eigen::Vector2d hi = Eigen::Vector2d::Constant(-INFINITY);
+  };
+
+  Bounds BoxBounds(const geometry::Box& b) const {
+    Bounds out;
+    for (const Eigen::Vector2d& c : b.FloorCorners()) {
+      out.lo = out.lo.cwiseMin(c);
+      out.hi = out.hi.cwiseMax(c);
+    }
+    return out;
+  }
+  void Add(Ref r, Bounds b) {
+    b.lo.array() -= tol_;
+    b.hi.array() += tol_;
+    solids_.push_back(r);
+    bounds_.push_back(b);
+    lo_ = lo_.cwiseMin(b.lo);
+    hi_ = hi_.cwiseMax(b.hi);
+  }
+  bool Hit(const Ref& r, const Eigen::Vector3d& p) const {
+    switch (r.kind) {
+      case Kind::kExclusion:
+        return InBox(scene_.roi.exclusions[r.index], p, tol_);
+      case Kind::kBox:
+        return InBox(scene_.room.boxes[r.index], p, tol_);
+      case Kind::kPrism: {
+        const auto& q = scene_.room.prisms[r.index];
+        return p.z() >= q.z_min - tol_ && p.z() <= q.z_max + tol_ &&
+               InPolygon(q.xy, p.head<2>(), tol_);
+      }
+    }
+    return false;
+  }
+  size_t Cell(const Eigen::Vector2d& q) const {
+    const auto index = [&](int a) {
+      const double c = std::floor((q[a] - lo_[a]) / cell_);
+      return static_cast<size_t>(std::clamp(c, 0.0, static_cast<double>(n_[a] - 1)));
+    };
+    return index(1) * n_[0] + index(0);
+  }
+  void BuildGrid() {
+    if (solids_.empty()) return;
+    // About 4 cells per solid (at least 1024 in all), square cells.
+    const Eigen::Vector2d extent = (hi_ - lo_).cwiseMax(1e-9);
+    const double cells = 4.0 * static_cast<double>(solids_.size()) + 1024.0;
+    cell_ = std::sqrt(extent.x() * extent.y() / cells);
+    cell_ = std::max({cell_, extent.x() / 4096.0, extent.y() / 4096.0});
+    for (int a = 0; a < 2; ++a)
+      n_[a] = static_cast<size_t>(std::floor(extent[a] / cell_)) + 1;
+    cells_.assign(n_[0] * n_[1], {});
+    for (size_t s = 0; s < solids_.size(); ++s) {
+      const size_t c0 = Cell(bounds_[s].lo), c1 = Cell(bounds_[s].hi);
+      const size_t i0 = c0 % n_[0], j0 = c0 / n_[0], i1 = c1 % n_[0], j1 = c1 / n_[0];
+      if ((i1 - i0 + 1) * (j1 - j0 + 1) > 64) {
+        big_.push_back(s);
+        continue;
+      }
+      for (size_t j = j0; j <= j1; ++j)
+        for (size_t i = i0; i <= i1; ++i) cells_[j * n_[0] + i].push_back(s);
+    }
+  }
+
+  const geometry::Scene& scene_;
+  double tol_;
+  std::vector<Ref> solids_;
+  std::vector<Bounds> bounds_;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Constant(INFINITY);
+  Eigen::Vector2d hi_ = Eigen::Vector2d::Constant(-INFINITY);
+  double cell_ = 1.0;
+  size_t n_[2] = {1, 1};
+  std::vector<std::vector<size_t>> cells_;
+  std::vector<size_t> big_;  // solids over more than 64 cells: tested everywhere
+};
 
 struct GridPoint {
   Eigen::Vector3i ijk;
@@ -141,12 +244,13 @@ std::vector<GridPoint> SampleShapes(const geometry::Scene& scene, double step,
   }
   *origin = lo;
   const double tol = kShapeTolerance * step;
+  const Solids solids(scene, tol);
   std::vector<GridPoint> pts;
   for (int k = 0; k < n.z(); ++k)
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
         const Eigen::Vector3d p = lo + step * Eigen::Vector3d(i, j, k);
-        if (!InRoiShapes(roi, p, tol) || Removed(scene, p, tol)) continue;
+        if (!InRoiShapes(roi, p, tol) || solids.Contains(p)) continue;
         pts.push_back({Eigen::Vector3i(i, j, k), p});
       }
   return pts;
@@ -203,12 +307,13 @@ std::vector<GridPoint> SampleOctomap(const geometry::Scene& scene, double* step,
   for (int a = 0; a < 3; ++a) (*origin)[a] = tree->keyToCoord(min_key[a]);
   const bool clip = !scene.roi.boxes.empty() || !scene.roi.polygons.empty();
   const double tol = kShapeTolerance * res;
+  const Solids solids(scene, tol);
   std::vector<GridPoint> pts;
   for (const auto& k : keys) {
     const Eigen::Vector3d p(tree->keyToCoord(k[0]), tree->keyToCoord(k[1]),
                             tree->keyToCoord(k[2]));
     if (clip && !InRoiShapes(scene.roi, p, tol)) continue;
-    if (Removed(scene, p, tol)) continue;
+    if (solids.Contains(p)) continue;
     pts.push_back(
         {Eigen::Vector3i(k[0] - min_key[0], k[1] - min_key[1], k[2] - min_key[2]), p});
   }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <set>
 #include <tuple>
 
@@ -254,4 +255,43 @@ TEST_F(OctomapRoi, MissingFileThrows) {
 }
 
 }  // namespace
+// The solids' grid index removes exactly what testing every solid removes:
+// many small yawed boxes and prisms (a cluttered room) against the brute force
+// of geometry::Box/ExtrudedPolygon::Contains, with points inside both seen.
+TEST(SampleRoi, IndexedSolidsAgreeWithTestingEverySolid) {
+  geometry::Scene s = EmptyScene(0.1);
+  s.roi.boxes.push_back({Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(6, 5, 1.5)});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 3000; ++i) {
+    geometry::Box b;
+    b.center = {u(rng) * 6.0 + 0.013, u(rng) * 5.0 + 0.017, 0.5 + u(rng) * 0.5};
+    b.half_extents = {0.02 + 0.1 * u(rng), 0.02 + 0.1 * u(rng), 0.3};
+    b.yaw = u(rng) * 3.0;
+    s.room.boxes.push_back(b);
+  }
+  geometry::Box wide;  // one solid over many cells
+  wide.center = {3.013, 2.517, 0.75};
+  wide.half_extents = {2.5, 0.031, 0.1};
+  s.room.boxes.push_back(wide);
+  geometry::ExtrudedPolygon prism;
+  prism.xy = {{4.013, 4.017}, {5.513, 4.017}, {4.713, 4.917}};
+  prism.z_min = 0.5;
+  prism.z_max = 1.6;
+  s.room.prisms.push_back(prism);
+  const RoiSamples roi = SampleRoi(s);
+  size_t expected = 0;
+  for (int k = 0; k <= 10; ++k)
+    for (int j = 0; j <= 50; ++j)
+      for (int i = 0; i <= 60; ++i) {
+        const Eigen::Vector3d p(0.1 * i, 0.1 * j, 0.5 + 0.1 * k);
+        bool solid = prism.Contains(p);
+        for (const geometry::Box& b : s.room.boxes) solid = solid || b.Contains(p);
+        expected += solid ? 0 : 1;
+      }
+  EXPECT_EQ(roi.size(), expected);
+  EXPECT_LT(expected, size_t{61 * 51 * 11});  // the solids removed some points
+  EXPECT_GT(expected, size_t{0});
+}
+
 }  // namespace vantage::coverage
