@@ -79,6 +79,11 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 
 YAML::Node LoadYaml(const std::string& text, const std::string& file,
                     const std::string& syntax_prefix, const std::string& other_prefix) {
+  // yaml-cpp 0.7 can loop forever on a NUL byte (found by fuzz/scene_fuzz.cpp).
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(
+        file, 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n')),
+        "", "contains a NUL byte: not a text file");
   try {
     // One document per file: a second one (after `---`) would be ignored.
     std::vector<YAML::Node> docs = YAML::LoadAll(text);

@@ -292,5 +292,27 @@ TEST(YamlReader, Helpers) {
   EXPECT_EQ(Describe(n), "a list of 5 items");
 }
 
+// What yaml-cpp would read wrongly or never finish is refused with its line: a
+// NUL byte (yaml-cpp 0.7 looped forever on a fuzzed scene with one), a second
+// document after `---` (silently ignored), and `!!str 57` is text.
+TEST(YamlReader, RefusesNulBytesAndSecondDocuments) {
+  auto error_of = [](const std::string& text) -> std::string {
+    try {
+      LoadYaml(text, "f.yaml", "syntax: ", "yaml: ");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const char with_nul[] = "a: 1\n# bl\0ck\nb: 2\n";
+  EXPECT_EQ(error_of(std::string(with_nul, sizeof with_nul - 1)),
+            "f.yaml:2: contains a NUL byte: not a text file");
+  EXPECT_EQ(error_of("a: 1\n---\nb: 2\n"),
+            "f.yaml:3: a second YAML document (after ---): a file holds one document");
+  EXPECT_EQ(error_of("---\na: 1\n"), "");  // a leading marker is one document
+  const Doc doc("n: !!str 57\n");
+  EXPECT_THROW(Map(doc.top, {"n"}).Need("n").Number(), InputError);
+}
+
 }  // namespace
 }  // namespace vantage::geometry::detail
