@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include "vantage/errors.hpp"
 #include "vantage/limits.hpp"
@@ -77,6 +78,36 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+namespace {
+
+// The line of a document marker (`---` at column 0) that follows content, 0 when
+// none does. Lexical: YAML::LoadAll loops forever on some later documents
+// (fuzz/scene_fuzz.cpp found "v 1\n---\n,ersio"), and a marker at column 0 ends
+// any scalar, so it always starts a document.
+int SecondDocumentLine(const std::string& text) {
+  bool content = false;
+  int line = 1;
+  for (size_t pos = 0; pos < text.size(); ++line) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + pos, end - pos);
+    pos = end + 1;
+    std::string_view rest = l;
+    if (l.substr(0, 3) == "---" &&
+        (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r')) {
+      if (content) return line;
+      rest = l.substr(3);
+    }
+    const size_t first = rest.find_first_not_of(" \t\r");
+    if (first != std::string_view::npos && rest[first] != '#' && rest[first] != '%' &&
+        rest.substr(first, 3) != "...")
+      content = true;
+  }
+  return 0;
+}
+
+}  // namespace
+
 YAML::Node LoadYaml(const std::string& text, const std::string& file,
                     const std::string& syntax_prefix, const std::string& other_prefix) {
   // yaml-cpp 0.7 can loop forever on a NUL byte (found by fuzz/scene_fuzz.cpp).
@@ -84,13 +115,11 @@ YAML::Node LoadYaml(const std::string& text, const std::string& file,
     throw InputError(
         file, 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n')),
         "", "contains a NUL byte: not a text file");
+  if (const int second = SecondDocumentLine(text); second > 0)
+    throw InputError(file, second, "",
+                     "a second YAML document (after ---): a file holds one document");
   try {
-    // One document per file: a second one (after `---`) would be ignored.
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1)
-      throw InputError(file, LineOf(docs[1].Mark(), 0), "",
-                       "a second YAML document (after ---): a file holds one document");
-    return docs.empty() ? YAML::Node() : docs[0];
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(file, LineOf(e.mark, 0), "", syntax_prefix + e.msg);
   } catch (const YAML::Exception& e) {

@@ -308,8 +308,11 @@ TEST(YamlReader, RefusesNulBytesAndSecondDocuments) {
   EXPECT_EQ(error_of(std::string(with_nul, sizeof with_nul - 1)),
             "f.yaml:2: contains a NUL byte: not a text file");
   EXPECT_EQ(error_of("a: 1\n---\nb: 2\n"),
-            "f.yaml:3: a second YAML document (after ---): a file holds one document");
+            "f.yaml:2: a second YAML document (after ---): a file holds one document");
   EXPECT_EQ(error_of("---\na: 1\n"), "");  // a leading marker is one document
+  // Found by fuzzing: YAML::LoadAll never returned on this one.
+  EXPECT_EQ(error_of("v 1\n---\n,ersio"),
+            "f.yaml:2: a second YAML document (after ---): a file holds one document");
   const Doc doc("n: !!str 57\n");
   EXPECT_THROW(Map(doc.top, {"n"}).Need("n").Number(), InputError);
 }

@@ -219,7 +219,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"second document",
                 "cameras:\n  - {id: a, position: [0, 0, 0], yaw_pitch_roll_deg: [0, 0, "
                 "0]}\n---\ncameras: []\n",
-                "ab.yaml:4: a second YAML document (after ---)"},
+                "ab.yaml:3: a second YAML document (after ---)"},
         BadCase{"str tag is text",
                 "cameras:\n  - {id: a, position: [!!str 57, 0, 0], yaw_pitch_roll_deg: "
                 "[0, 0, 0]}\n",
