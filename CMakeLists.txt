@@ -17,6 +17,18 @@ option(VANTAGE_NATIVE "Compile with -march=native (not portable)" OFF)
 option(VANTAGE_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(VANTAGE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
 
+# libFuzzer targets of the file parsers only (clang; a build dir of its own,
+# scripts/fuzz.sh): nothing else is configured or built.
+option(VANTAGE_BUILD_FUZZERS "Build only the libFuzzer targets of the parsers (clang)" OFF)
+if(VANTAGE_BUILD_FUZZERS)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(CGAL REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(VantageDependencies)
 include(VantageModule)

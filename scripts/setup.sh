@@ -11,6 +11,7 @@ PACKAGES=(
   libtbb-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libspdlog-dev libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
   poppler-utils time clang-format
+  clang-14 libclang-rt-14-dev  # the parsers' libFuzzer targets (scripts/fuzz.sh)
 )
 
 missing=()
