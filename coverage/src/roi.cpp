@@ -2,10 +2,12 @@
 
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -256,20 +258,65 @@ std::vector<GridPoint> SampleShapes(const geometry::Scene& scene, double step,
   return pts;
 }
 
+// Runs `read` with stderr (fd 2) going to a temporary file and returns what was
+// written there: OctoMap reports its problems as "WARNING: ..." / "ERROR: ..." on
+// stderr, which belong in the InputError, not beside it.
+template <class Read>
+std::string CapturingStderr(Read&& read) {
+  std::fflush(stderr);
+  FILE* tmp = std::tmpfile();
+  const int saved = tmp != nullptr ? dup(2) : -1;
+  if (saved < 0) {
+    if (tmp != nullptr) std::fclose(tmp);
+    read();
+    return {};
+  }
+  dup2(fileno(tmp), 2);
+  auto restore = [&] {
+    std::fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+  };
+  try {
+    read();
+  } catch (...) {
+    restore();
+    std::fclose(tmp);
+    throw;
+  }
+  restore();
+  std::string text;
+  std::rewind(tmp);
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, tmp)) > 0 && text.size() < 4096;)
+    text.append(buf, n);
+  std::fclose(tmp);
+  // One line: the library's messages joined, trailing space trimmed.
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
 std::unique_ptr<octomap::OcTree> ReadOctree(const geometry::Scene& scene,
                                             const std::string& path) {
+  const auto fail = [&](const std::string& problem, const std::string& said) {
+    throw InputError(scene.source_path, 0, "roi.octomap",
+                     problem + " (got " + path + ")" +
+                         (said.empty() ? "" : ": OctoMap says: " + said));
+  };
   const bool binary = path.size() >= 3 && path.compare(path.size() - 3, 3, ".bt") == 0;
   if (binary) {
     auto tree = std::make_unique<octomap::OcTree>(0.1);
-    if (!tree->readBinary(path))
-      throw InputError(scene.source_path, 0, "roi.octomap",
-                       "cannot read OctoMap binary file (got " + path + ")");
+    bool ok = false;
+    const std::string said = CapturingStderr([&] { ok = tree->readBinary(path); });
+    if (!ok) fail("cannot read OctoMap binary file", said);
     return tree;
   }
-  std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(path));
-  if (!any)
-    throw InputError(scene.source_path, 0, "roi.octomap",
-                     "cannot read OctoMap file (got " + path + ")");
+  std::unique_ptr<octomap::AbstractOcTree> any;
+  const std::string said =
+      CapturingStderr([&] { any.reset(octomap::AbstractOcTree::read(path)); });
+  if (!any) fail("cannot read OctoMap file", said);
   auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
   if (!tree)
     throw InputError(scene.source_path, 0, "roi.octomap",

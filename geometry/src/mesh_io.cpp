@@ -41,6 +41,36 @@ std::string Str(double v) {
   return os.str();
 }
 
+// OBJ face indices, checked with their line before CGAL reads the file (its
+// reader drops an index past the end, leaving a face that seems to have too
+// few vertices): 1-based, or negative counting back from the last vertex.
+void CheckObjFaceIndices(const std::string& path) {
+  std::ifstream in(path);
+  long long vertices = 0;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    std::istringstream words(line);
+    std::string tag;
+    words >> tag;
+    if (tag == "v") ++vertices;
+    if (tag != "f") continue;
+    for (std::string item; words >> item;) {
+      long long index = 0;
+      try {
+        index = std::stoll(item.substr(0, item.find('/')));
+      } catch (const std::exception&) {
+        throw InputError(path, line_no, "",
+                         "face index is not a number (got " + item + ")");
+      }
+      if (index == 0 || index > vertices || index < -vertices)
+        throw InputError(path, line_no, "",
+                         "face index " + std::to_string(index) + " is out of range (" +
+                             std::to_string(vertices) + " vertices so far; 1-based)");
+    }
+  }
+}
+
 // CGAL's STL reader merges equal vertices through a std::map, where a NaN
 // compares equal to anything and vanishes into another vertex: scan binary STL
 // (84-byte header + 50 bytes per triangle) before CGAL sees it. ASCII files
@@ -100,6 +130,7 @@ TriangleMesh LoadMesh(const std::string& path) {
                          "\", expected .obj, .ply, .off or .stl)");
 
   if (ext == "stl") CheckBinaryStlFinite(path);
+  if (ext == "obj") CheckObjFaceIndices(path);
 
   std::vector<Point3> points;
   std::vector<std::vector<std::size_t>> polygons;

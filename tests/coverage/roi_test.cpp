@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <set>
 #include <tuple>
@@ -243,6 +244,24 @@ TEST_F(OctomapRoi, OccupiedCellsAndExclusions) {
   geometry::Scene f = Scene(ot_, geometry::OctomapCells::kFree);
   f.roi.boxes.push_back(clip);
   EXPECT_EQ(SampleRoi(f).size(), 1u);
+}
+
+// OctoMap's own WARNING/ERROR lines go into the InputError, not onto stderr.
+TEST_F(OctomapRoi, LibraryMessagesAreCapturedInTheError) {
+  const std::string bad = (dir_ / "bad.ot").string();
+  std::ofstream(bad) << "# Octomap OcTree file\nid Nonsense\nsize 3\nres 0.1\ndata\nxx";
+  ::testing::internal::CaptureStderr();
+  std::string message;
+  try {
+    SampleRoi(Scene(bad, geometry::OctomapCells::kFree));
+  } catch (const vantage::InputError& e) {
+    message = e.what();
+  }
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(message.find("roi.octomap: cannot read OctoMap file"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("OctoMap says:"), std::string::npos) << message;
+  EXPECT_EQ(printed, "");
 }
 
 TEST_F(OctomapRoi, MissingFileThrows) {

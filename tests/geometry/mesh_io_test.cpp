@@ -147,7 +147,7 @@ void ExpectMeshError(const std::string& path, const std::string& problem_part) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), path);
     EXPECT_NE(e.problem().find(problem_part), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(path + ":", 0), 0u) << e.what();
   }
 }
 
@@ -308,7 +308,23 @@ TEST(LoadMesh, FaceIndexOutOfRange) {
                   "");
   // CGAL's OBJ reader lets the index one past the end through: caught here.
   ExpectMeshError(Write(dir, "index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
-                  "refers to vertex 3");
+                  "face index 4 is out of range (3 vertices so far; 1-based)");
+  // Far past the end, zero, or too far back: the index and its line, not "a face
+  // with 2 vertices".
+  for (const char* face : {"f 1 2 99\n", "f 0 1 2\n", "f 1 2 -4\n"}) {
+    const std::string obj =
+        Write(dir, "far.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\n") + face);
+    try {
+      LoadMesh(obj);
+      ADD_FAILURE() << face;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 4) << e.what();
+      EXPECT_NE(e.problem().find("is out of range"), std::string::npos) << e.what();
+    }
+  }
+  // Negative (relative) indices within range are fine.
+  EXPECT_NO_THROW(
+      LoadMesh(Write(dir, "rel.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n")));
 }
 
 }  // namespace
