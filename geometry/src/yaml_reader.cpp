@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include "vantage/errors.hpp"
+#include "vantage/limits.hpp"
 
 namespace vantage::geometry::detail {
 namespace {
@@ -41,7 +43,10 @@ std::string Quoted(const std::string& s) {
   return "\"" + (s.size() > kMax ? s.substr(0, kMax) + "..." : s) + "\"";
 }
 
-bool IsQuoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
+// Text, not a number or a flag: quoted ("57", tag "!") or tagged `!!str 57`.
+bool IsQuoted(const YAML::Node& n) {
+  return n.IsScalar() && (n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str");
+}
 
 std::string Describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -73,8 +78,46 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+namespace {
+
+// The line of a document marker (`---` at column 0) that follows content, 0 when
+// none does. Lexical: YAML::LoadAll loops forever on some later documents
+// (fuzz/scene_fuzz.cpp found "v 1\n---\n,ersio"), and a marker at column 0 ends
+// any scalar, so it always starts a document.
+int SecondDocumentLine(const std::string& text) {
+  bool content = false;
+  int line = 1;
+  for (size_t pos = 0; pos < text.size(); ++line) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + pos, end - pos);
+    pos = end + 1;
+    std::string_view rest = l;
+    if (l.substr(0, 3) == "---" &&
+        (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r')) {
+      if (content) return line;
+      rest = l.substr(3);
+    }
+    const size_t first = rest.find_first_not_of(" \t\r");
+    if (first != std::string_view::npos && rest[first] != '#' && rest[first] != '%' &&
+        rest.substr(first, 3) != "...")
+      content = true;
+  }
+  return 0;
+}
+
+}  // namespace
+
 YAML::Node LoadYaml(const std::string& text, const std::string& file,
                     const std::string& syntax_prefix, const std::string& other_prefix) {
+  // yaml-cpp 0.7 can loop forever on a NUL byte (found by fuzz/scene_fuzz.cpp).
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(
+        file, 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n')),
+        "", "contains a NUL byte: not a text file");
+  if (const int second = SecondDocumentLine(text); second > 0)
+    throw InputError(file, second, "",
+                     "a second YAML document (after ---): a file holds one document");
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
@@ -175,18 +218,39 @@ std::vector<double> Value::Numbers(size_t n) const {
   return out;
 }
 
+// Positions, sizes and ranges of a scene lie within +-kMaxCoordinateM
+// (vantage/limits.hpp): larger ones are typos, and sizes derived from them
+// (rail length, grid points) would not fit in memory.
+void Value::CheckCoordinates(const std::vector<double>& v) const {
+  for (double x : v)
+    if (!(std::abs(x) <= kMaxCoordinateM)) {
+      std::string got;
+      for (double y : v) got.append(got.empty() ? "" : ", ").append(Num(y));
+      Fail("must lie within +-" + Num(kMaxCoordinateM) + " m (got [" + got + "])");
+    }
+}
+
 Eigen::Vector3d Value::Vec3() const {
   const auto v = Numbers(3);
+  CheckCoordinates(v);
   return {v[0], v[1], v[2]};
 }
 
 Eigen::Vector2d Value::Vec2() const {
   const auto v = Numbers(2);
+  CheckCoordinates(v);
   return {v[0], v[1]};
+}
+
+double Value::Coordinate() const {
+  const double v = Number();
+  CheckCoordinates({v});
+  return v;
 }
 
 std::pair<double, double> Value::Range(bool strict) const {
   const auto v = Numbers(2);
+  CheckCoordinates(v);
   if (strict ? !(v[0] < v[1]) : !(v[0] <= v[1]))
     Fail(std::string("the range is empty: the first value must be ") +
          (strict ? "<" : "<=") + " the second (got [" + Num(v[0]) + ", " + Num(v[1]) +
