@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,9 +20,9 @@
 #include "progress.hpp"
 #include "signals.hpp"
 #include "vantage/coverage/engine.hpp"
+#include "vantage/coverage/face.hpp"
 #include "vantage/coverage/report.hpp"
 #include "vantage/coverage/volume.hpp"
-#include "vantage/coverage/face.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
@@ -208,9 +209,15 @@ class ProgressLog {
   void Write(const layout::Progress& p) {
     if (!file_.is_open()) return;
     const nlohmann::ordered_json j = {
-        {"phase", p.phase},         {"cameras", p.cameras},
-        {"uncovered", p.uncovered}, {"lower_bound", p.lower_bound},
-        {"fraction", p.fraction},   {"elapsed_s", p.elapsed_s}};
+        {"phase", p.phase},
+        {"cameras", p.cameras},
+        {"uncovered", p.uncovered},
+        {"lower_bound", p.lower_bound},
+        {"fraction", p.fraction},
+        {"elapsed_s", p.elapsed_s},
+        // Process CPU time over all threads: phase costs that a loaded machine's
+        // wall clock hides.
+        {"cpu_s", static_cast<double>(std::clock()) / CLOCKS_PER_SEC}};
     file_ << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     file_.flush();  // readable while the run goes on (tail -f, a watching test)
   }

@@ -53,7 +53,14 @@ void CheckObjFaceIndices(const std::string& path) {
     std::istringstream words(line);
     std::string tag;
     words >> tag;
-    if (tag == "v") ++vertices;
+    if (tag == "v") {
+      double x, y, z;
+      if (!(words >> x >> y >> z))
+        throw InputError(
+            path, line_no, "",
+            "cannot read vertex: expected three numbers (got \"" + line + "\")");
+      ++vertices;
+    }
     if (tag != "f") continue;
     for (std::string item; words >> item;) {
       long long index = 0;
