@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -198,6 +199,15 @@ void PrintJson(const planning::PlanSummary& s, const PlanArgs& a, bool face) {
   std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
+// The process's peak resident memory so far (VmHWM, MiB; 0 where /proc is
+// missing): the log's per-phase memory figure.
+double PeakRssMiB() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
+  return 0.0;
+}
+
 // Appends progress events as JSON lines, one flushed line per event.
 class ProgressLog {
  public:
@@ -217,7 +227,8 @@ class ProgressLog {
         {"elapsed_s", p.elapsed_s},
         // Process CPU time over all threads: phase costs that a loaded machine's
         // wall clock hides.
-        {"cpu_s", static_cast<double>(std::clock()) / CLOCKS_PER_SEC}};
+        {"cpu_s", static_cast<double>(std::clock()) / CLOCKS_PER_SEC},
+        {"peak_rss_mib", PeakRssMiB()}};
     file_ << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     file_.flush();  // readable while the run goes on (tail -f, a watching test)
   }
@@ -280,6 +291,11 @@ void CheckFaceMemory(const geometry::Scene& scene, const coverage::CoverageEngin
              RadToDeg(step), elements, candidates, FormatBytes(bytes).c_str(),
              FormatBytes(static_cast<double>(o.memory_limit_bytes)).c_str()));
 }
+
+// Shares of --time-limit: the grid selection, and each of the continuous bound
+// and the refinement; the rest is for loading, candidates and the final check.
+constexpr double kSelectionShare = 0.6;
+constexpr double kPhaseShare = 0.1;
 
 int RunPlan(const PlanArgs& a) {
   if (a.method != "setcover" && a.method != "paper")
@@ -358,6 +374,15 @@ int RunPlan(const PlanArgs& a) {
                                      : planning::RefineOptions::Objective::kSumN;
     o.threads = a.threads;
     o.memory_limit_bytes = memory_limit;
+    if (a.time_limit_s > 0.0) {
+      // The overall limit is shared out, so that the phases after the
+      // selection and the final exact check still fit inside it (a k = 1000
+      // plan's check of 6 000 cameras takes seconds).
+      o.ilp_time_limit_s = std::min(o.ilp_time_limit_s, kSelectionShare * a.time_limit_s);
+      o.bound_time_limit_s = std::min(o.bound_time_limit_s, kPhaseShare * a.time_limit_s);
+      o.refine_time_limit_s =
+          std::min(o.refine_time_limit_s, kPhaseShare * a.time_limit_s);
+    }
     if (std::string e = o.validate(); !e.empty())
       throw vantage::InputError("", 0, "plan options", e);
     // Checkpoints: each better grid cover is written (atomically) to the output
@@ -422,7 +447,9 @@ Verb AddPlanVerb(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "seed of every stochastic step")
       ->capture_default_str();
   cmd->add_option("--time-limit", a->time_limit_s,
-                  "stop after S seconds and keep the best complete layout (0 = none)")
+                  "stop after S seconds and keep the best complete layout (0 = none); "
+                  "the grid selection gets at most 60 % of it, the continuous bound and "
+                  "the refinement 10 % each")
       ->check(NonNegative());
   cmd->add_option(
          "--s-step", a->s_step_m,

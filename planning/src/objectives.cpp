@@ -309,8 +309,13 @@ const char* FovPlaneName(int plane) {
 
 MarginReport MinMargin(const coverage::RoiSamples& roi, const geometry::FovLimits& fov,
                        const std::vector<geometry::Pose>& poses,
-                       const std::vector<Bitset>& visible, int k) {
+                       const std::vector<Bitset>& visible, int k,
+                       std::span<const int> demand) {
   k = std::max(1, k);
+  const size_t n = roi.size();
+  if (!demand.empty() && demand.size() != n)
+    throw std::invalid_argument("MinMargin: " + std::to_string(demand.size()) +
+                                " demands for " + std::to_string(n) + " points");
   MarginReport report;
   report.min_margin_m = std::numeric_limits<double>::infinity();
   const size_t cams = poses.size();
@@ -331,51 +336,62 @@ MarginReport MinMargin(const coverage::RoiSamples& roi, const geometry::FovLimit
     const double m = InwardMargin(fov, pc, &plane);
     return Entry{m, static_cast<int>(c), plane, pc.x()};
   };
-  // The margins of the cameras that see each point, gathered camera by camera
-  // over their visible sets (points x cameras would be quadratic in the room):
-  // CSR by point, cameras ascending within a point.
-  const size_t n = roi.size();
-  std::vector<uint32_t> start(n + 1, 0);
-  auto for_each_seen = [&](size_t c, auto&& f) {
-    const std::vector<uint64_t>& w = visible[c].words();
-    for (size_t b = 0; b < w.size(); ++b)
-      for (uint64_t h = w[b]; h; h &= h - 1) {
-        const size_t i = b * 64 + static_cast<size_t>(std::countr_zero(h));
-        if (i < n) f(i);
-      }
-  };
-  for (size_t c = 0; c < cams; ++c) for_each_seen(c, [&](size_t i) { ++start[i + 1]; });
-  for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
-  std::vector<Entry> seen_all(start[n]);
-  {
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t c = 0; c < cams; ++c)
-      for_each_seen(c, [&](size_t i) { seen_all[fill[i]++] = entry(c, i); });
-  }
-  std::vector<Entry> all;
   auto by_margin = [](const Entry& a, const Entry& b) { return a.margin > b.margin; };
-  for (size_t i = 0; i < n; ++i) {
-    const auto seen_begin = seen_all.begin() + start[i];
-    const auto seen_end = seen_all.begin() + start[i + 1];
-    Entry binding{-std::numeric_limits<double>::infinity(), -1, -1, 0.0};
-    if (seen_end - seen_begin >= k) {
-      std::nth_element(seen_begin, seen_begin + (k - 1), seen_end, by_margin);
-      binding = *(seen_begin + (k - 1));
-    } else if (cams >= static_cast<size_t>(k)) {
-      // Short of k: the k-th best of every camera, capped at 0 (rare on a
-      // cover, so the full scan is affordable here).
-      all.clear();
-      for (size_t c = 0; c < cams; ++c) all.push_back(entry(c, i));
-      std::nth_element(all.begin(), all.begin() + (k - 1), all.end(), by_margin);
-      binding = all[k - 1];
-      binding.margin = std::min(0.0, binding.margin);
+  // The margins of the cameras that see each point, gathered camera by camera
+  // over their visible sets (points x cameras would be quadratic in the room),
+  // one chunk of points at a time (memory ~ the chunk's pairs, not all pairs:
+  // k-coverage layouts have thousands of cameras): CSR by point, cameras
+  // ascending within a point.
+  constexpr size_t kChunkWords = 16;  // 1024 points
+  const size_t words = (n + 63) / 64;
+  std::vector<uint32_t> start;
+  std::vector<Entry> seen_all, all;
+  for (size_t w0 = 0; w0 < words; w0 += kChunkWords) {
+    const size_t w1 = std::min(words, w0 + kChunkWords);
+    const size_t p0 = w0 * 64, p1 = std::min(n, w1 * 64);
+    auto for_each_seen = [&](size_t c, auto&& f) {
+      const std::vector<uint64_t>& w = visible[c].words();
+      for (size_t b = w0; b < std::min(w1, w.size()); ++b)
+        for (uint64_t h = w[b]; h; h &= h - 1) {
+          const size_t i = b * 64 + static_cast<size_t>(std::countr_zero(h));
+          if (i < n) f(i);
+        }
+    };
+    start.assign(p1 - p0 + 1, 0);
+    for (size_t c = 0; c < cams; ++c)
+      for_each_seen(c, [&](size_t i) { ++start[i - p0 + 1]; });
+    for (size_t i = 0; i + p0 < p1; ++i) start[i + 1] += start[i];
+    seen_all.resize(start.back());
+    {
+      std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+      for (size_t c = 0; c < cams; ++c)
+        for_each_seen(c, [&](size_t i) { seen_all[fill[i - p0]++] = entry(c, i); });
     }
-    if (binding.margin < report.min_margin_m) {
-      report.min_margin_m = binding.margin;
-      report.point = i;
-      report.camera = binding.camera;
-      report.plane = binding.plane;
-      report.depth_m = binding.depth;
+    for (size_t i = p0; i < p1; ++i) {
+      const int need = demand.empty() ? k : demand[i];
+      if (need <= 0) continue;  // nothing asked of this point
+      const auto seen_begin = seen_all.begin() + start[i - p0];
+      const auto seen_end = seen_all.begin() + start[i - p0 + 1];
+      Entry binding{-std::numeric_limits<double>::infinity(), -1, -1, 0.0};
+      if (seen_end - seen_begin >= need) {
+        std::nth_element(seen_begin, seen_begin + (need - 1), seen_end, by_margin);
+        binding = *(seen_begin + (need - 1));
+      } else if (cams >= static_cast<size_t>(need)) {
+        // Short of its demand: the need-th best of every camera, capped at 0
+        // (rare on a cover, so the full scan is affordable here).
+        all.clear();
+        for (size_t c = 0; c < cams; ++c) all.push_back(entry(c, i));
+        std::nth_element(all.begin(), all.begin() + (need - 1), all.end(), by_margin);
+        binding = all[need - 1];
+        binding.margin = std::min(0.0, binding.margin);
+      }
+      if (binding.margin < report.min_margin_m) {
+        report.min_margin_m = binding.margin;
+        report.point = i;
+        report.camera = binding.camera;
+        report.plane = binding.plane;
+        report.depth_m = binding.depth;
+      }
     }
   }
   if (roi.size() == 0) report.min_margin_m = 0.0;

@@ -232,6 +232,7 @@ std::string RefineOptions::validate() const {
     return "algorithm must be auto, sbplx, bobyqa, neldermead or cobyla (got " +
            algorithm + ")";
   if (max_evaluations < 0) return "max_evaluations must be >= 0";
+  if (max_joint_cameras < 0) return "max_joint_cameras must be >= 0";
   if (!(initial_step >= 0.0 && initial_step <= 1.0))
     return "initial_step must be in [0, 1] (0 = auto)";
   if (!(sigmoid_width_m > 0.0) || !std::isfinite(sigmoid_width_m))
@@ -377,7 +378,15 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
   nlopt::opt opt;
   nlopt::algorithm algorithm = nlopt::LN_SBPLX;
   AlgorithmFromName(options.algorithm, sum_mode, &algorithm);
-  if (options.max_evaluations > 0) {
+  // NLopt's model-based methods hold O(dim^2) doubles (BOBYQA indexes them
+  // with int and crashes beyond ~10^4 dimensions): large layouts skip the
+  // joint phase.
+  const bool joint = movable.size() <= static_cast<size_t>(options.max_joint_cameras);
+  if (!joint)
+    summary.notes.push_back(
+        "joint NLopt phase skipped: " + std::to_string(movable.size()) +
+        " movable cameras > " + std::to_string(options.max_joint_cameras));
+  if (options.max_evaluations > 0 && joint) {
     opt = nlopt::opt(algorithm, dim);
     ctx.f = [&](const double* x) {
       if (stop.stop_requested()) {

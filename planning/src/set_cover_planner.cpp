@@ -349,9 +349,17 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   }
   summary.optimal_for_grid = summary.lower_bound >= summary.cameras;
 
-  // 4. Refinement (point mode, everything coverable, a full cover).
-  if (!face && options.refine && summary.uncoverable == 0 && !stop.stop_requested() &&
-      !layout.cameras.empty()) {
+  // 4. Refinement (point mode, everything coverable, a full cover; not beyond
+  // the joint phase's camera cap, where only the per-camera final step would
+  // run, at a cost that grows with cameras x points).
+  const bool refine_fits = layout.cameras.size() <=
+                           static_cast<size_t>(options.refine_options.max_joint_cameras);
+  if (!face && options.refine && !refine_fits)
+    summary.notes.push_back(
+        "refinement skipped: " + std::to_string(layout.cameras.size()) + " cameras > " +
+        std::to_string(options.refine_options.max_joint_cameras));
+  if (!face && options.refine && refine_fits && summary.uncoverable == 0 &&
+      !stop.stop_requested() && !layout.cameras.empty()) {
     phase("refine");
     RefineOptions ro = options.refine_options;
     ro.seed = options.seed;
@@ -391,7 +399,8 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     if (n[e] < sel.Demand(e)) ++summary.uncovered;
   summary.sum_n = SumN(visible);
   if (!face && !visible.empty()) {
-    const MarginReport margin = MinMargin(roi, fov, layout_poses, visible, k);
+    // Against the demand the plan met (k capped at what the candidates allow).
+    const MarginReport margin = MinMargin(roi, fov, layout_poses, visible, k, sel.demand);
     summary.min_margin_m = margin.min_margin_m;
     summary.min_margin_deg = margin.min_margin_deg;
   }

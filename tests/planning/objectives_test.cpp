@@ -242,6 +242,39 @@ double BruteMargin(const geometry::FovLimits& f, const Eigen::Vector3d& p) {
   return best;
 }
 
+// More points than one chunk of the camera-by-camera gathering (1024): the
+// same minimum as the brute force over all pairs.
+TEST(MinMargin, MatchesBruteForceAcrossPointChunks) {
+  const geometry::Scene scene = testing::TinyScene();
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  const RailStateSpace space(scene);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> x(0.0, 2.4), y(0.0, 1.0), z(0.8, 1.2);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 3000; ++i) pts.push_back({x(rng), y(rng), z(rng)});
+  const coverage::RoiSamples roi = coverage::MakeSamples(pts);
+  std::vector<geometry::Pose> poses;
+  for (int c = 0; c < 6; ++c)
+    poses.push_back(space.WorldTCamera(RandomState(space.FullBox(), rng)));
+  std::vector<Bitset> sets(poses.size(), Bitset(roi.size()));
+  for (size_t c = 0; c < poses.size(); ++c)
+    for (size_t i = 0; i < roi.size(); ++i)
+      if (InwardMargin(engine.fov(), poses[c].inverse() * roi.point(i)) >= 0.0)
+        sets[c].Set(i);
+  double expected = 1e300;
+  for (size_t i = 0; i < roi.size(); ++i) {
+    double best_seen = -1e300, best_all = -1e300;
+    for (size_t c = 0; c < poses.size(); ++c) {
+      const double m = BruteMargin(engine.fov(), poses[c].inverse() * roi.point(i));
+      best_all = std::max(best_all, m);
+      if (sets[c].Test(i)) best_seen = std::max(best_seen, m);
+    }
+    expected =
+        std::min(expected, best_seen > -1e300 ? best_seen : std::min(0.0, best_all));
+  }
+  EXPECT_NEAR(MinMargin(roi, engine.fov(), poses, sets).min_margin_m, expected, 1e-12);
+}
+
 TEST(MinMargin, MatchesBruteForceAndBoundsToleratedTranslation) {
   const geometry::Scene scene = testing::TinyScene();
   const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
@@ -274,7 +307,30 @@ TEST(MinMargin, MatchesBruteForceAndBoundsToleratedTranslation) {
       }
       EXPECT_NEAR(r.min_margin_m, expected, 1e-12) << "trial " << trial << " k " << k;
     }
+    // Per-point demands: each point's d-th best margin (0 = left out).
+    std::vector<int> demand(roi.size());
+    for (size_t i = 0; i < roi.size(); ++i) demand[i] = static_cast<int>(i % 3);
+    const MarginReport r = MinMargin(roi, engine.fov(), poses, sets, 2, demand);
+    double expected = 1e300;
+    for (size_t i = 0; i < roi.size(); ++i) {
+      if (demand[i] == 0) continue;
+      std::vector<double> seen, all;
+      for (size_t c = 0; c < poses.size(); ++c) {
+        const double m = BruteMargin(engine.fov(), poses[c].inverse() * roi.point(i));
+        all.push_back(m);
+        if (sets[c].Test(i)) seen.push_back(m);
+      }
+      std::sort(seen.rbegin(), seen.rend());
+      std::sort(all.rbegin(), all.rend());
+      const size_t d = static_cast<size_t>(demand[i]);
+      expected =
+          std::min(expected, seen.size() >= d ? seen[d - 1] : std::min(0.0, all[d - 1]));
+    }
+    EXPECT_NEAR(r.min_margin_m, expected, 1e-12) << "trial " << trial << " demands";
   }
+  EXPECT_THROW(
+      MinMargin(roi, engine.fov(), {}, {}, 1, std::vector<int>(roi.size() + 1, 1)),
+      std::invalid_argument);
 
   // A covered layout (one camera seeing a few points): a translation shorter
   // than the margin keeps every point inside that camera's FOV, a longer one

@@ -116,6 +116,30 @@ TEST(Refine, MarginModeRaisesTheMinimumMarginAndKeepsCoverage) {
   EXPECT_GT(margin, input_margin);
 }
 
+// Above max_joint_cameras the NLopt phase is skipped (its state is O(dim^2)):
+// the layout stays feasible, and without the final step it is unchanged.
+TEST(Refine, SkipsTheJointPhaseAboveItsCameraCap) {
+  const geometry::Scene scene = testing::TinyScene();
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  const Layout input = HandLayout(scene);
+  RefineOptions o = Fast();
+  o.final_step = false;
+  o.max_joint_cameras = static_cast<int>(input.cameras.size()) - 1;
+  const PlanSummary r = RefineLayout(scene, engine, input, o, StopToken{});
+  EXPECT_EQ(r.status, PlanSummary::Status::kComplete);
+  bool noted = false;
+  for (const std::string& n : r.notes) noted |= n.find("joint NLopt phase skipped") == 0;
+  EXPECT_TRUE(noted);
+  ASSERT_EQ(r.layout.cameras.size(), input.cameras.size());
+  for (size_t i = 0; i < input.cameras.size(); ++i) {
+    EXPECT_EQ(r.layout.cameras[i].rail->state.s, input.cameras[i].rail->state.s);
+    EXPECT_EQ(r.layout.cameras[i].rail->state.yaw_offset,
+              input.cameras[i].rail->state.yaw_offset);
+  }
+  o.max_joint_cameras = -1;
+  EXPECT_NE(o.validate(), "");
+}
+
 TEST(Refine, IsDeterministic) {
   const geometry::Scene scene = testing::TinyOccludedScene();
   const coverage::CoverageEngine engine = coverage::MakeEngine(scene);

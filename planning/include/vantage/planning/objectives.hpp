@@ -23,6 +23,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -187,6 +188,9 @@ const char* FovPlaneName(int plane);
 // the cameras that see it (visible[c] bit set), then the minimum over points.
 // A point seen by fewer than k cameras contributes min(0, k-th largest margin
 // over all cameras) (<= 0); with fewer than k cameras the result is -infinity.
+// `demand` (empty, or one per point): the count each point needs instead of k
+// (a plan's demand capped at what the candidates allow; 0 = the point is left
+// out). Memory: the (point, camera) pairs of 1024 points at a time.
 // How much extra mounting error the layout tolerates:
 // metres, and degrees at the binding point's depth, atan(margin / x).
 struct MarginReport {
@@ -199,6 +203,7 @@ struct MarginReport {
 };
 MarginReport MinMargin(const coverage::RoiSamples& roi, const geometry::FovLimits& fov,
                        const std::vector<geometry::Pose>& world_T_cameras,
-                       const std::vector<coverage::Bitset>& visible, int k = 1);
+                       const std::vector<coverage::Bitset>& visible, int k = 1,
+                       std::span<const int> demand = {});
 
 }  // namespace vantage::planning

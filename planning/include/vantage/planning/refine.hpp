@@ -45,6 +45,9 @@ struct RefineOptions {
   // docs/performance.md).
   std::string algorithm = "auto";
   int max_evaluations = 600;  // NLopt objective evaluations
+  // The joint NLopt phase runs only up to this many movable cameras (its
+  // state grows with the square of 3 x cameras); above, the final step alone.
+  int max_joint_cameras = 1000;
   // Initial step as a fraction of each box width; 0 = auto: 0.01 for kSumN (a
   // PSO result sits on the edge of feasibility: only small joint moves keep
   // every point), 0.25 for kMinMargin.
