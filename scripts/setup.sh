@@ -11,8 +11,12 @@ PACKAGES=(
   libtbb-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libspdlog-dev libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
   poppler-utils time clang-format
+  libjs-three  # three.js, inlined into `vantage export --format html`
   clang-14 libclang-rt-14-dev  # the parsers' libFuzzer targets (scripts/fuzz.sh)
 )
+# Headless Chromium for the HTML view's browser test (tests/cli, built when
+# found): ~290 MB installed, so only on request: VANTAGE_SETUP_CHROMIUM=1.
+if [ "${VANTAGE_SETUP_CHROMIUM:-0}" = 1 ]; then PACKAGES+=(chromium); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,6 +1,7 @@
-// `vantage export SCENE LAYOUT --format csv|svg|pdf|json -o FILE`: what the
+// `vantage export SCENE LAYOUT --format csv|svg|pdf|json|html -o FILE`: what the
 // installers get: a CSV table, a to-scale SVG plan, a PDF installer pack (plan +
-// one mounting sheet per camera) or the JSON layout itself.
+// one mounting sheet per camera), the JSON layout itself or a self-contained
+// HTML 3-D view.
 
 #include <iostream>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/layout/layout_io.hpp"
 #include "vantage/report/export.hpp"
+#include "vantage/report/html_export.hpp"
 #include "verbs.hpp"
 
 namespace vantage::cli {
@@ -42,7 +44,8 @@ int RunExport(const ExportArgs& a) {
   if (format_name.empty()) {
     if (to_stdout)
       throw vantage::InputError("vantage export", 0, "--format",
-                                "give --format (csv, svg, pdf, json) or an output file "
+                                "give --format (csv, svg, pdf, json, html) or an output "
+                                "file "
                                 "with one of these extensions");
     format_name = Extension(a.output);
   }
@@ -52,18 +55,24 @@ int RunExport(const ExportArgs& a) {
     throw vantage::InputError(a.format.empty() ? a.output : "vantage export", 0,
                               "--format",
                               "unknown export format (got \"" + format_name +
-                                  "\", expected csv, svg, pdf or json)");
+                                  "\", expected csv, svg, pdf, json or html)");
   if (to_stdout &&
-      (*format == report::ExportFormat::kSvg || *format == report::ExportFormat::kPdf))
+      (*format == report::ExportFormat::kSvg || *format == report::ExportFormat::kPdf ||
+       *format == report::ExportFormat::kHtml))
     throw vantage::InputError("vantage export", 0, "-o",
                               std::string("the ") + report::ToString(*format) +
                                   " export needs an output file (-o FILE)");
+  if (*format == report::ExportFormat::kHtml && !report::HtmlViewAvailable())
+    throw vantage::InputError("vantage export", 0, "--format",
+                              "this build has no html export (libjs-three was missing "
+                              "when it was configured)");
   report::ExportOptions options;
   options.paper = a.paper == "a3" ? report::PaperSize::kA3 : report::PaperSize::kA4;
   options.footprint_heights_m = a.heights;
   options.coverage_map = !a.no_coverage_map;
   options.occlusion = !a.no_occlusion;
   options.title = a.title;
+  options.layout_name = a.layout_path;
   if (const std::string why = options.validate(); !why.empty())
     throw vantage::InputError("vantage export", 0, "--heights", why);
 
@@ -75,9 +84,10 @@ int RunExport(const ExportArgs& a) {
     return kExitOk;
   }
   const size_t max_cameras =
-      *format == report::ExportFormat::kPdf   ? report::kMaxPdfCameras
-      : *format == report::ExportFormat::kSvg ? report::kMaxSvgCameras
-                                              : SIZE_MAX;
+      *format == report::ExportFormat::kPdf    ? report::kMaxPdfCameras
+      : *format == report::ExportFormat::kSvg  ? report::kMaxSvgCameras
+      : *format == report::ExportFormat::kHtml ? report::kMaxHtmlCameras
+                                               : SIZE_MAX;
   if (layout.cameras.size() > max_cameras)
     throw vantage::InputError(a.layout_path, 0, "cameras",
                               std::string("the ") + report::ToString(*format) +
@@ -103,11 +113,13 @@ Verb AddExportVerb(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "export",
       "Installer exports of a layout: csv (one row per camera), svg (to-scale plan), pdf "
-      "(plan + one mounting sheet per camera), json (the layout file)");
+      "(plan + one mounting sheet per camera), json (the layout file), html (a "
+      "self-contained 3-D view: room, rails, coverage colours, cameras and their "
+      "reduced FOV, to orbit and click)");
   cmd->add_option("SCENE", args->scene_path, "scene file (YAML)")->required();
   cmd->add_option("LAYOUT", args->layout_path, "layout file (JSON)")->required();
   cmd->add_option("--format,-f", args->format,
-                  "csv, svg, pdf or json (default: the output file's extension)");
+                  "csv, svg, pdf, json or html (default: the output file's extension)");
   cmd->add_option("--output,-o", args->output,
                   "output file, written atomically; '-' or none: stdout (csv, json)")
       ->type_name("FILE");

@@ -69,6 +69,7 @@ std::optional<ExportFormat> ParseExportFormat(std::string_view name) {
   if (lower == "svg") return ExportFormat::kSvg;
   if (lower == "pdf") return ExportFormat::kPdf;
   if (lower == "json") return ExportFormat::kJson;
+  if (lower == "html" || lower == "htm") return ExportFormat::kHtml;
   return std::nullopt;
 }
 
@@ -82,6 +83,8 @@ const char* ToString(ExportFormat format) {
       return "pdf";
     case ExportFormat::kJson:
       return "json";
+    case ExportFormat::kHtml:
+      return "html";
   }
   return "?";
 }

@@ -26,6 +26,7 @@
 #include "vantage/report/coverage_map.hpp"
 #include "vantage/report/evaluate.hpp"
 #include "vantage/report/export.hpp"
+#include "vantage/report/html_export.hpp"
 
 namespace vantage::report {
 namespace {
@@ -1488,6 +1489,17 @@ void ExportLayout(const geometry::Scene& scene, const layout::Layout& layout,
       bytes = format == ExportFormat::kSvg
                   ? RenderPlanSvg(scene, layout, cov, options)
                   : RenderInstallerPdf(scene, layout, cov, options);
+      break;
+    }
+    case ExportFormat::kHtml: {
+      HtmlViewOptions html;
+      html.title = options.title;
+      html.layout_name = options.layout_name;
+      bytes = RenderHtmlView(scene, layout,
+                             options.coverage_map
+                                 ? ComputeViewCoverage(scene, layout, options.occlusion)
+                                 : PointsWithoutCoverage(scene),
+                             html);
       break;
     }
   }

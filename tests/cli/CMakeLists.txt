@@ -17,3 +17,15 @@ add_dependencies(cli_tests vantage)
 target_sources(cli_tests PRIVATE verb_simulate_test.cpp)
 # `vantage track` (replay of a `simulate --record` recording).
 target_sources(cli_tests PRIVATE verb_track_test.cpp)
+# The HTML view in headless Chromium (Debian `chromium`), only when it is there.
+find_program(VANTAGE_CHROMIUM NAMES chromium chromium-browser)
+if(VANTAGE_CHROMIUM)
+  vantage_test(html_browser_tests
+    SOURCES html_view_browser_test.cpp
+    LIBS vantage::report vantage::layout PkgConfig::CAIRO)
+  target_compile_definitions(html_browser_tests PRIVATE
+      VANTAGE_CLI="$<TARGET_FILE:vantage>" VANTAGE_CHROMIUM="${VANTAGE_CHROMIUM}")
+  add_dependencies(html_browser_tests vantage)
+else()
+  message(STATUS "chromium not found: the HTML view browser test is not built")
+endif()

@@ -12,6 +12,7 @@
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/layout_io.hpp"
 #include "vantage/report/export.hpp"
+#include "vantage/report/html_export.hpp"
 
 namespace vantage::cli::testing {
 namespace {
@@ -72,6 +73,19 @@ TEST_F(Export, SvgAndPdfFilesByExtension) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(ReadFile(pdf), StartsWith("%PDF-"));
   EXPECT_THAT(r.err, HasSubstr("3 pages"));
+}
+
+TEST_F(Export, HtmlViewByExtensionOrFormat) {
+  if (!report::HtmlViewAvailable()) GTEST_SKIP() << "built without libjs-three";
+  const std::string html = dir_ / "view.html";
+  CliResult r = RunVantage({"export", scene_path_, layout_path_, "-o", html}, dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(ReadFile(html), StartsWith("<!DOCTYPE html>"));
+  EXPECT_THAT(ReadFile(html), HasSubstr("id=\"vantage-data\""));
+  EXPECT_THAT(r.err, HasSubstr("(html, 2 cameras)"));
+  r = RunVantage({"export", scene_path_, layout_path_, "--format", "html"}, dir_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("the html export needs an output file"));
 }
 
 // A drawing's cost grows with the square of its cameras: a PDF beyond its limit

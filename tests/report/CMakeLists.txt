@@ -5,5 +5,6 @@ vantage_test(report_tests
     coverage_map_test.cpp
     evaluate_test.cpp
     export_test.cpp
+    html_export_test.cpp
     verify_test.cpp
   LIBS vantage::report PkgConfig::CAIRO nlohmann_json::nlohmann_json)

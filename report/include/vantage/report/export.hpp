@@ -4,7 +4,8 @@
 //   svg  a to-scale top-view plan (A4/A3 landscape) with rails, distance marks,
 //        camera footprints, the coverage colour map and the ROI boundary;
 //   pdf  the installer pack: page 1 the plan, then one mounting sheet per camera;
-//   json the layout file itself (layout_io.hpp), the machine format.
+//   json the layout file itself (layout_io.hpp), the machine format;
+//   html a self-contained 3-D view to orbit and click (html_export.hpp).
 // SVG and PDF come from one cairo drawing code path. Units: the structs below are
 // metres and radians (world frame); files print metres and degrees.
 
@@ -23,9 +24,10 @@
 
 namespace vantage::report {
 
-enum class ExportFormat { kCsv, kSvg, kPdf, kJson };
+enum class ExportFormat { kCsv, kSvg, kPdf, kJson, kHtml };
 
-// "csv", "svg", "pdf", "json" (case-insensitive) -> format; nullopt otherwise.
+// "csv", "svg", "pdf", "json", "html" or "htm" (case-insensitive) -> format;
+// nullopt otherwise.
 std::optional<ExportFormat> ParseExportFormat(std::string_view name);
 const char* ToString(ExportFormat format);
 
@@ -86,6 +88,7 @@ struct ExportOptions {
   bool coverage_map = true;
   bool occlusion = true;         // and scene.requirements.occlusion, for the colour map
   std::string title;             // empty = "<scene name>: camera layout"
+  std::string layout_name;       // html: the layout file named on the page
   std::string validate() const;  // empty = OK
 };
 
@@ -124,7 +127,7 @@ std::string RenderInstallerPdf(const geometry::Scene& scene, const layout::Layou
                                const ExportOptions& options = {});
 
 // Renders `format` and writes it to `path` atomically (temp file + rename);
-// computes the coverage for svg/pdf when options.coverage_map. Throws
+// computes the coverage for svg/pdf/html when options.coverage_map. Throws
 // vantage::InputError when the file cannot be written or the ROI is invalid,
 // std::invalid_argument for invalid options.
 void ExportLayout(const geometry::Scene& scene, const layout::Layout& layout,
