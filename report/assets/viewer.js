@@ -32,7 +32,10 @@
     var t = (i * 0.618034) % 1;
     return new THREE.Color().setHSL((250 + 80 * t) / 360, 0.8, i % 2 ? 0.6 : 0.4);
   }
-  function textSprite(text, heightM, colour) {
+  // A label of constant size on screen: `height` is its height over the
+  // viewport's (sizeAttenuation off: sprite units are at distance 1, where the
+  // 40 deg viewport is 2 tan(20 deg) = 0.73 high).
+  function textSprite(text, height, colour) {
     var c = document.createElement('canvas');
     var ctx = c.getContext('2d');
     var px = 48;
@@ -48,8 +51,10 @@
     ctx.fillText(text, 8, c.height / 2);
     var tex = new THREE.CanvasTexture(c);
     tex.minFilter = THREE.LinearFilter;
-    var s = new THREE.Sprite(new THREE.SpriteMaterial({map: tex, depthTest: false}));
-    s.scale.set(heightM * c.width / c.height, heightM, 1);
+    var s = new THREE.Sprite(new THREE.SpriteMaterial({map: tex, depthTest: false,
+                                                       sizeAttenuation: false}));
+    var h = 0.73 * height;
+    s.scale.set(h * c.width / c.height, h, 1);
     s.renderOrder = 10;
     return s;
   }
@@ -79,7 +84,8 @@
   var centre = bounds.getCenter(new THREE.Vector3());
   var size = bounds.getSize(new THREE.Vector3());
   var diag = Math.max(size.length(), 1.0);
-  var bodyM = Math.min(Math.max(diag * 0.02, 0.12), 0.6);  // camera body length, m
+  var bodyM = Math.min(Math.max(diag * 0.03, 0.16), 0.8);  // camera body width, m
+  var LABEL = 0.025;  // label height, share of the viewport
 
   var view = new THREE.PerspectiveCamera(40, window.innerWidth / window.innerHeight,
                                          diag / 500, diag * 20);
@@ -124,7 +130,7 @@
     var pts = r.vertices.map(v3);
     railGroup.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts),
                                  new THREE.LineBasicMaterial({color: RAIL})));
-    var label = textSprite('rail ' + r.id, bodyM * 0.6, '#1f4fbf');
+    var label = textSprite('rail ' + r.id, LABEL, '#1f4fbf');
     label.position.copy(pts[0]).add(new THREE.Vector3(0, 0, bodyM));
     railGroup.add(label);
   });
@@ -143,7 +149,7 @@
     levels.sort(function (a, b) { return a - b; });
   })();
   var pointMaterial = new THREE.PointsMaterial({
-    size: (data.roi.step_m > 0 ? data.roi.step_m : diag / 100) * 0.4,
+    size: (data.roi.step_m > 0 ? data.roi.step_m : diag / 100) * 0.5,
     vertexColors: THREE.VertexColors, sizeAttenuation: true});
   var points = new THREE.Points(new THREE.BufferGeometry(), pointMaterial);
   scene.add(points);
@@ -175,6 +181,7 @@
   // ---- cameras ---------------------------------------------------------------
   var bodies = [], frusta = [];
   var NEAR = [0, 1, 2, 3], FAR = [4, 5, 6, 7];
+  var FACES_OPACITY = 0.045;  // many frusta overlap: each only a tint
   var FACES = [0, 1, 2, 0, 2, 3, 4, 6, 5, 4, 7, 6, 0, 4, 5, 0, 5, 1, 1, 5, 6, 1, 6, 2,
                2, 6, 7, 2, 7, 3, 3, 7, 4, 3, 4, 0];
   data.cameras.forEach(function (c, idx) {
@@ -195,7 +202,7 @@
     var fg = new THREE.BufferGeometry().setFromPoints(corners);
     fg.setIndex(FACES);
     var faces = new THREE.Mesh(fg, new THREE.MeshBasicMaterial({
-      color: hue, transparent: true, opacity: 0.09, side: THREE.DoubleSide,
+      color: hue, transparent: true, opacity: FACES_OPACITY, side: THREE.DoubleSide,
       depthWrite: false}));
     var edges = [];
     for (var e = 0; e < 4; ++e) {
@@ -205,14 +212,14 @@
       edges.push(v3(c.position), corners[NEAR[e]]);  // from the lens to the near face
     }
     var lines = new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(edges),
-      new THREE.LineBasicMaterial({color: hue, transparent: true, opacity: 0.55}));
+      new THREE.LineBasicMaterial({color: hue, transparent: true, opacity: 0.4}));
     var frustum = new THREE.Group();
     frustum.add(faces);
     frustum.add(lines);
     scene.add(frustum);
     frusta.push({group: frustum, faces: faces, lines: lines});
 
-    var label = textSprite(c.id, bodyM * 0.6, '#' + hue.getHexString());
+    var label = textSprite(c.id, LABEL, '#' + hue.getHexString());
     label.position.copy(v3(c.position)).add(new THREE.Vector3(0, 0, bodyM * 0.7));
     scene.add(label);
   });
@@ -346,8 +353,8 @@
     });
     frusta.forEach(function (f, i) {
       var on = selected < 0 || i === selected;
-      f.faces.material.opacity = selected < 0 ? 0.09 : (on ? 0.2 : 0.03);
-      f.lines.material.opacity = on ? 0.7 : 0.15;
+      f.faces.material.opacity = selected < 0 ? FACES_OPACITY : (on ? 0.1 : 0.015);
+      f.lines.material.opacity = selected < 0 ? 0.4 : (on ? 0.9 : 0.1);
     });
     buttons.forEach(function (b, i) { b.className = i === selected ? 'on' : ''; });
     var c = selected >= 0 ? data.cameras[selected] : null;
@@ -385,7 +392,9 @@
   });
   rebuildPoints();
   showDetails(null);
-  render();
+  // view.html#cam=ID opens with that camera selected.
+  var wanted = /^#cam=(.+)$/.exec(window.location.hash);
+  if (!(wanted && window.vantageSelect(decodeURIComponent(wanted[1])))) render();
 
   // Pixels of the body colour in the first frame (headless checks).
   var gl = renderer.getContext();

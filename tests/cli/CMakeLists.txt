@@ -22,7 +22,7 @@ find_program(VANTAGE_CHROMIUM NAMES chromium chromium-browser)
 if(VANTAGE_CHROMIUM)
   vantage_test(html_browser_tests
     SOURCES html_view_browser_test.cpp
-    LIBS vantage::report vantage::layout PkgConfig::CAIRO)
+    LIBS vantage::report vantage::layout PkgConfig::CAIRO nlohmann_json::nlohmann_json)
   target_compile_definitions(html_browser_tests PRIVATE
       VANTAGE_CLI="$<TARGET_FILE:vantage>" VANTAGE_CHROMIUM="${VANTAGE_CHROMIUM}")
   add_dependencies(html_browser_tests vantage)

@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
 
@@ -81,8 +82,10 @@ class HtmlBrowser : public ::testing::Test {
   std::string page_;
 };
 
+// Opened as view.html#cam=cam2: the camera panel shows cam2 as a click would.
 TEST_F(HtmlBrowser, LoadsWithoutErrorsAndDrawsEveryCamera) {
-  ASSERT_EQ(RunChromium(dir_, page_, "--dump-dom"), 0) << ReadFile(dir_ / "chromium.err");
+  ASSERT_EQ(RunChromium(dir_, page_ + "#cam=cam2", "--dump-dom"), 0)
+      << ReadFile(dir_ / "chromium.err");
   const std::string dom = ReadFile(dir_ / "chromium.out");
   const std::string log = ReadFile(dir_ / "chromium.err");
   EXPECT_EQ(Attribute(dom, "data-errors"), 0) << log;
@@ -94,6 +97,26 @@ TEST_F(HtmlBrowser, LoadsWithoutErrorsAndDrawsEveryCamera) {
   // The panels were built from the data.
   EXPECT_THAT(dom, HasSubstr("cli-pillar: camera layout"));
   EXPECT_THAT(dom, HasSubstr(">cam3</button>"));
+  const nlohmann::json data =
+      nlohmann::json::parse(report::ExtractHtmlViewJson(ReadFile(page_)));
+  const size_t covered = data.at("cameras")[1].at("covered_points").get<size_t>();
+  EXPECT_GT(covered, 0u);
+  EXPECT_THAT(dom, HasSubstr("<td>id</td><td>cam2</td>"));
+  EXPECT_THAT(dom,
+              HasSubstr("<td>covers</td><td>" + std::to_string(covered) + " points"));
+  EXPECT_THAT(dom, HasSubstr("<td>rail</td><td>lab, s = 4.500 m</td>"));
+}
+
+// The error count works: a page with a failing script reports it.
+TEST_F(HtmlBrowser, ScriptErrorsAreCounted) {
+  std::string html = ReadFile(page_);
+  html.insert(html.rfind("</body>"), "<script>undefined_function();</script>\n");
+  const std::string broken = dir_ / "broken.html";
+  WriteFile(broken, html);
+  ASSERT_EQ(RunChromium(dir_, broken, "--dump-dom"), 0);
+  const std::string dom = ReadFile(dir_ / "chromium.out");
+  EXPECT_EQ(Attribute(dom, "data-errors"), 1);
+  EXPECT_EQ(Attribute(dom, "data-ready"), 3);  // the view itself still ran
 }
 
 TEST_F(HtmlBrowser, ScreenshotShowsTheCameras) {
