@@ -369,6 +369,18 @@
     return false;
   };
 
+  // Where a camera body is drawn, in client pixels (scripts and tests: a click
+  // there selects it); null when the id is unknown.
+  window.vantageScreenPosition = function (id) {
+    for (var i = 0; i < data.cameras.length; ++i) {
+      if (data.cameras[i].id !== id) continue;
+      var p = v3(data.cameras[i].position).project(view);
+      var r = renderer.domElement.getBoundingClientRect();
+      return [r.left + (p.x + 1) / 2 * r.width, r.top + (1 - p.y) / 2 * r.height];
+    }
+    return null;
+  };
+
   var ray = new THREE.Raycaster();
   var down = null;
   renderer.domElement.addEventListener('pointerdown', function (e) { down = [e.clientX, e.clientY]; });

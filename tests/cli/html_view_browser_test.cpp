@@ -107,6 +107,24 @@ TEST_F(HtmlBrowser, LoadsWithoutErrorsAndDrawsEveryCamera) {
   EXPECT_THAT(dom, HasSubstr("<td>rail</td><td>lab, s = 4.500 m</td>"));
 }
 
+// A click on a camera body (pointer events at its drawn position) selects it.
+TEST_F(HtmlBrowser, ClickOnACameraShowsIt) {
+  std::string html = ReadFile(page_);
+  html.insert(html.rfind("</body>"),
+              "<script>(function(){var p=vantageScreenPosition('cam3');"
+              "var c=document.querySelector('canvas');"
+              "['pointerdown','pointerup'].forEach(function(t){c.dispatchEvent("
+              "new PointerEvent(t,{clientX:p[0],clientY:p[1],bubbles:true}));});"
+              "})();</script>\n");
+  const std::string clicked = dir_ / "clicked.html";
+  WriteFile(clicked, html);
+  ASSERT_EQ(RunChromium(dir_, clicked, "--dump-dom"), 0);
+  const std::string dom = ReadFile(dir_ / "chromium.out");
+  EXPECT_EQ(Attribute(dom, "data-errors"), 0) << ReadFile(dir_ / "chromium.err");
+  EXPECT_THAT(dom, HasSubstr("<td>id</td><td>cam3</td>"));
+  EXPECT_THAT(dom, HasSubstr("<button type=\"button\" class=\"on\">cam3</button>"));
+}
+
 // The error count works: a page with a failing script reports it.
 TEST_F(HtmlBrowser, ScriptErrorsAreCounted) {
   std::string html = ReadFile(page_);

@@ -234,8 +234,13 @@ TEST(HtmlView, RoomIsTheOccluderTriangulation) {
   prism.xy = {{0, 2}, {0.5, 2}, {0.5, 2.5}, {0.25, 2.8}, {0, 2.5}};
   prism.z_max = 1.8;
   f.scene.room.prisms.push_back(prism);
+  geometry::TriangleMesh table;  // a mesh, as loaded from a file
+  table.vertices = {{2.0f, 0.5f, 0.7f}, {2.4f, 0.5f, 0.7f}, {2.4f, 0.9f, 0.75f}};
+  table.triangles = {{0, 1, 2}};
+  f.scene.room.meshes.push_back(table);
   const json data = ViewData(f);
   const geometry::TriangleMesh mesh = f.scene.room.Triangulate();
+  ASSERT_EQ(mesh.num_triangles(), 12u + 16u + 1u);  // box, 5-gon prism, mesh
   const json& room = data.at("room");
   ASSERT_EQ(room.at("triangles").size(), 3 * mesh.num_triangles());
   ASSERT_EQ(room.at("vertices").size(), 3 * mesh.vertices.size());
