@@ -81,7 +81,8 @@ std::string HtmlEscape(const std::string& s) {
 }
 
 void CheckLimits(const geometry::Scene& scene, const layout::Layout& layout,
-                 const ViewCoverage& coverage, size_t triangles) {
+                 const ViewCoverage& coverage, size_t triangles,
+                 const std::string& layout_name) {
   auto refuse = [&](const std::string& file, const std::string& field, const char* what,
                     size_t got, size_t limit) {
     throw vantage::InputError(file, 0, field,
@@ -91,7 +92,8 @@ void CheckLimits(const geometry::Scene& scene, const layout::Layout& layout,
                                   "); coarsen the grid or split the scene by room");
   };
   if (layout.cameras.size() > kMaxHtmlCameras)
-    refuse(layout.scene, "cameras", "cameras", layout.cameras.size(), kMaxHtmlCameras);
+    refuse(layout_name.empty() ? "layout" : layout_name, "cameras", "cameras",
+           layout.cameras.size(), kMaxHtmlCameras);
   if (coverage.roi.size() > kMaxHtmlPoints)
     refuse(scene.source_path, "roi.step", "ROI points", coverage.roi.size(),
            kMaxHtmlPoints);
@@ -280,7 +282,7 @@ std::string HtmlViewJson(const geometry::Scene& scene, const layout::Layout& lay
   if (!coverage.visible.empty() && coverage.visible.size() != layout.cameras.size())
     throw std::invalid_argument("HtmlViewJson: one visible set per camera expected");
   const geometry::TriangleMesh room = scene.room.Triangulate();
-  CheckLimits(scene, layout, coverage, room.num_triangles());
+  CheckLimits(scene, layout, coverage, room.num_triangles(), options.layout_name);
 
   const geometry::FovLimits fov = scene.camera.ReducedFov();
   json cameras = json::array();

@@ -264,7 +264,7 @@ TEST(HtmlView, WithoutCoverageThePointsHaveNoCounts) {
   EXPECT_EQ(data.at("roi").at("count").get<size_t>(), none.roi.size());
 }
 
-TEST(HtmlView, RefusesMoreCamerasThanTheLimit) {
+TEST(HtmlView, RefusesInputsPastTheLimits) {
   Fixture f;
   while (f.layout.cameras.size() <= kMaxHtmlCameras)
     f.layout.cameras.push_back(f.layout.cameras[0]);
@@ -274,7 +274,21 @@ TEST(HtmlView, RefusesMoreCamerasThanTheLimit) {
     FAIL() << "no error";
   } catch (const vantage::InputError& e) {
     EXPECT_EQ(e.field(), "cameras");
+    EXPECT_EQ(e.file(), "layout");
     EXPECT_NE(std::string(e.what()).find("at most 2000 cameras (got 2001)"),
+              std::string::npos)
+        << e.what();
+  }
+  // Too many points: named by the ROI step that makes them.
+  Fixture big;
+  big.scene.roi.boxes[0].min = {0.0, 0.0, 0.0};
+  big.scene.roi.boxes[0].max = {32.0, 32.0, 2.0};  // 321 x 321 x 21 = 2 163 861
+  try {
+    HtmlViewJson(big.scene, big.layout, PointsWithoutCoverage(big.scene));
+    FAIL() << "no error";
+  } catch (const vantage::InputError& e) {
+    EXPECT_EQ(e.field(), "roi.step");
+    EXPECT_NE(std::string(e.what()).find("at most 2000000 ROI points (got 2163861)"),
               std::string::npos)
         << e.what();
   }
