@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
 #include "installer_scene.hpp"
@@ -83,6 +84,19 @@ TEST_F(Export, HtmlViewByExtensionOrFormat) {
   EXPECT_THAT(ReadFile(html), StartsWith("<!DOCTYPE html>"));
   EXPECT_THAT(ReadFile(html), HasSubstr("id=\"vantage-data\""));
   EXPECT_THAT(r.err, HasSubstr("(html, 2 cameras)"));
+  const nlohmann::json data =
+      nlohmann::json::parse(report::ExtractHtmlViewJson(ReadFile(html)));
+  EXPECT_EQ(data.at("cameras").size(), 2u);
+  EXPECT_EQ(data.at("roi").at("n").size(), data.at("roi").at("count").get<size_t>());
+  EXPECT_EQ(data.at("layout"), layout_path_);
+  // --no-coverage-map: the points without counts.
+  r = RunVantage({"export", scene_path_, layout_path_, "-o", html, "--no-coverage-map"},
+                 dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(report::ExtractHtmlViewJson(ReadFile(html)))
+                  .at("roi")
+                  .at("n")
+                  .is_null());
   r = RunVantage({"export", scene_path_, layout_path_, "--format", "html"}, dir_);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("the html export needs an output file"));
