@@ -45,8 +45,7 @@ int RunExport(const ExportArgs& a) {
     if (to_stdout)
       throw vantage::InputError("vantage export", 0, "--format",
                                 "give --format (csv, svg, pdf, json, html) or an output "
-                                "file "
-                                "with one of these extensions");
+                                "file with one of these extensions");
     format_name = Extension(a.output);
   }
   const std::optional<report::ExportFormat> format =
