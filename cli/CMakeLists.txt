@@ -21,3 +21,5 @@ target_sources(vantage PRIVATE src/verb_simulate.cpp)
 # `vantage track`: replay of a depth recording (runtime).
 target_sources(vantage PRIVATE src/verb_track.cpp)
 target_link_libraries(vantage PRIVATE vantage::runtime vantage::runtime_plots)
+# `vantage scene init`: starter scenes.
+target_sources(vantage PRIVATE src/verb_scene.cpp)

@@ -8,6 +8,7 @@ vantage_module(coverage SOURCES
   src/volume.cpp
   src/report.cpp
   src/roi.cpp
+  src/roi_from_room.cpp
 )
 target_link_libraries(vantage_coverage
   PUBLIC vantage::geometry

@@ -10,11 +10,13 @@ add_library(vantage_fuzz_parsers STATIC
   ${_root}/geometry/src/limits.cpp
   ${_root}/geometry/src/mesh_io.cpp
   ${_root}/geometry/src/pinhole.cpp
+  ${_root}/geometry/src/points_io.cpp
   ${_root}/geometry/src/pose.cpp
   ${_root}/geometry/src/rail.cpp
   ${_root}/geometry/src/room.cpp
   ${_root}/geometry/src/scene.cpp
   ${_root}/geometry/src/scene_io.cpp
+  ${_root}/geometry/src/shell.cpp
   ${_root}/geometry/src/units.cpp
   ${_root}/geometry/src/yaml_reader.cpp
   ${_root}/layout/src/asbuilt_io.cpp

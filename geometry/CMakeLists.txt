@@ -5,11 +5,13 @@ vantage_module(geometry SOURCES
   src/limits.cpp
   src/mesh_io.cpp
   src/pinhole.cpp
+  src/points_io.cpp
   src/pose.cpp
   src/rail.cpp
   src/room.cpp
   src/scene.cpp
   src/scene_io.cpp
+  src/shell.cpp
   src/units.cpp
   src/yaml_reader.cpp
 )

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   verbs.push_back(AddPlanVerb(app));
   verbs.push_back(AddSimulateVerb(app));
   verbs.push_back(AddTrackVerb(app));
+  verbs.push_back(AddSceneVerb(app));
 
   try {
     app.parse(argc, argv);

@@ -58,6 +58,11 @@ void PrintSummary(const geometry::Scene& scene, const coverage::RoiSamples& roi)
               << Plural(room.prisms.size(), "prism", "prisms") << ", "
               << Plural(room.meshes.size(), "mesh", "meshes") << " ("
               << room.Triangulate().num_triangles() << " triangles)\n";
+    if (room.shell)
+      std::cout << "  shell       "
+                << Plural(room.shell->floors.size(), "floor polygon", "floor polygons")
+                << ", " << Plural(room.shell->holes.size(), "hole", "holes")
+                << Format(", ceiling %.3f m", room.shell->ceiling_m) << "\n";
   }
   std::cout << "rails         " << scene.rails.size() << "\n";
   for (const auto& rail : scene.rails) {
@@ -101,6 +106,8 @@ void PrintSummary(const geometry::Scene& scene, const coverage::RoiSamples& roi)
             << Plural(scene.roi.polygons.size(), "polygon", "polygons") << ", "
             << Plural(scene.roi.exclusions.size(), "exclusion", "exclusions")
             << (scene.roi.octomap_file ? ", octomap " + *scene.roi.octomap_file : "")
+            << (scene.roi.from_room ? ", from_room" : "")
+            << (scene.roi.points_file ? ", points file " + *scene.roi.points_file : "")
             << ")\n";
   const geometry::Requirements& r = scene.requirements;
   std::cout << "requirements  k = " << r.k << ", occlusion "

@@ -7,12 +7,15 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
+#include "roi_from_room.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/format.hpp"
 
@@ -25,27 +28,8 @@ constexpr double kMaxGridPoints = 1e8;  // ~4 GB of GridPoint: not a real ROI
 
 using geometry::Num;
 
-// Distance-based point-in-polygon with the boundary (within tol) inside.
-bool InPolygon(const std::vector<Eigen::Vector2d>& xy, const Eigen::Vector2d& p,
-               double tol) {
-  const size_t n = xy.size();
-  if (n < 3) return false;
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Eigen::Vector2d a = xy[j], b = xy[i];
-    const Eigen::Vector2d ab = b - a;
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    if ((a + t * ab - p).norm() <= tol) return true;
-  }
-  bool inside = false;
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    if ((xy[i].y() > p.y()) != (xy[j].y() > p.y()) &&
-        p.x() < (xy[j].x() - xy[i].x()) * (p.y() - xy[i].y()) / (xy[j].y() - xy[i].y()) +
-                    xy[i].x())
-      inside = !inside;
-  }
-  return inside;
-}
+// Points within tol of an edge count as inside.
+using geometry::InPolygonXy;
 
 bool InBox(const geometry::Box& b, const Eigen::Vector3d& p, double tol) {
   const Eigen::Vector3d local =
@@ -60,7 +44,7 @@ bool InRoiShapes(const geometry::RoiSpec& roi, const Eigen::Vector3d& p, double 
       return true;
   for (const auto& poly : roi.polygons)
     if (p.z() >= poly.z_min - tol && p.z() <= poly.z_max + tol &&
-        InPolygon(poly.xy, p.head<2>(), tol))
+        InPolygonXy(poly.xy, p.head<2>(), tol))
       return true;
   return false;
 }
@@ -135,7 +119,7 @@ class Solids {
       case Kind::kPrism: {
         const auto& q = scene_.room.prisms[r.index];
         return p.z() >= q.z_min - tol_ && p.z() <= q.z_max + tol_ &&
-               InPolygon(q.xy, p.head<2>(), tol_);
+               InPolygonXy(q.xy, p.head<2>(), tol_);
       }
     }
     return false;
@@ -206,29 +190,35 @@ RoiSamples Pack(const std::vector<GridPoint>& pts, double step,
   return s;
 }
 
+// The lattice point that grid index 0 stands for on one axis, before the
+// shapes' bounds are applied (GridOrigin in scene.hpp).
+Eigen::Vector3d LatticeOrigin(const geometry::RoiSpec& roi, const Eigen::Vector3d& lo) {
+  switch (roi.origin_mode) {
+    case geometry::GridOrigin::kMinCorner:
+      return lo;
+    case geometry::GridOrigin::kCellCentred:
+      return lo + Eigen::Vector3d::Constant(0.5 * roi.step_m);
+    case geometry::GridOrigin::kExplicit:
+      return roi.origin;
+  }
+  return lo;
+}
+
 std::vector<GridPoint> SampleShapes(const geometry::Scene& scene, double step,
                                     Eigen::Vector3d* origin) {
   const auto& roi = scene.roi;
-  if (roi.boxes.empty() && roi.polygons.empty())
-    throw InputError(scene.source_path, 0, "roi", "no grid points: no boxes or polygons");
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (const auto& b : roi.boxes) {
-    lo = lo.cwiseMin(b.min);
-    hi = hi.cwiseMax(b.max);
-  }
-  for (const auto& poly : roi.polygons) {
-    for (const auto& v : poly.xy) {
-      lo.head<2>() = lo.head<2>().cwiseMin(v);
-      hi.head<2>() = hi.head<2>().cwiseMax(v);
-    }
-    lo.z() = std::min(lo.z(), poly.z_min);
-    hi.z() = std::max(hi.z(), poly.z_max);
-  }
+  Eigen::Vector3d lo, hi;
+  if (!geometry::RoiShapeBounds(roi, scene.room, &lo, &hi))
+    throw InputError(scene.source_path, 0, "roi",
+                     "no grid points: no boxes, polygons or from_room");
   if (!lo.allFinite() || !hi.allFinite())
     throw InputError(scene.source_path, 0, "roi",
                      "no grid points: shapes are not finite");
-  Eigen::Vector3i n;
+  // Lattice points lattice + (first + i) * step, i in [0, n), within [lo, hi]
+  // (up to kGridIndexEpsilon); each point is computed from its absolute index so
+  // two scenes on the same lattice give bit-identical points.
+  const Eigen::Vector3d lattice = LatticeOrigin(roi, lo);
+  Eigen::Vector3i first, n;
   double total = 1.0;
   for (int a = 0; a < 3; ++a) {
     const double extent = hi[a] - lo[a];
@@ -236,26 +226,55 @@ std::vector<GridPoint> SampleShapes(const geometry::Scene& scene, double step,
       throw InputError(
           scene.source_path, 0, "roi",
           "no grid points: a shape has max < min (got extent " + Num(extent) + ")");
-    const double cells = std::floor(extent / step + kGridIndexEpsilon) + 1.0;
+    const double i0 = std::ceil((lo[a] - lattice[a]) / step - kGridIndexEpsilon);
+    const double i1 = std::floor((hi[a] - lattice[a]) / step + kGridIndexEpsilon);
+    const double cells = std::max(0.0, i1 - i0 + 1.0);
     total *= cells;
-    if (total > kMaxGridPoints)
+    if (total > kMaxGridPoints || std::abs(i0) > kMaxGridPoints)
       throw InputError(
           scene.source_path, 0, "roi",
           "too many grid points for the step (got step " + Num(step) + " m)");
+    first[a] = static_cast<int>(i0);
     n[a] = static_cast<int>(cells);
   }
-  *origin = lo;
+  *origin = lattice + step * first.cast<double>();
   const double tol = kShapeTolerance * step;
   const Solids solids(scene, tol);
+  std::optional<detail::RoomClearance> clearance;
+  if (roi.from_room && scene.room.shell) clearance.emplace(scene, tol);
+  // The from_room test is the same at every height: once per column
+  // (-1 unknown, 0 out, 1 in).
+  std::vector<int8_t> column(static_cast<size_t>(n.x()) * static_cast<size_t>(n.y()), -1);
   std::vector<GridPoint> pts;
   for (int k = 0; k < n.z(); ++k)
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
-        const Eigen::Vector3d p = lo + step * Eigen::Vector3d(i, j, k);
-        if (!InRoiShapes(roi, p, tol) || solids.Contains(p)) continue;
+        const Eigen::Vector3d p =
+            lattice + step * (first + Eigen::Vector3i(i, j, k)).cast<double>();
+        bool in = InRoiShapes(roi, p, tol);
+        if (!in && clearance && clearance->InZRange(p.z())) {
+          int8_t& c = column[static_cast<size_t>(j) * n.x() + i];
+          if (c < 0) c = clearance->ContainsXy(p.head<2>()) ? 1 : 0;
+          in = c == 1;
+        }
+        if (!in || solids.Contains(p)) continue;
         pts.push_back({Eigen::Vector3i(i, j, k), p});
       }
   return pts;
+}
+
+// roi.points_file: the file's points minus exclusions and room solids; not a
+// grid (no ijk), in file order.
+RoiSamples SamplePointList(const geometry::Scene& scene) {
+  const Solids solids(scene, kShapeTolerance * scene.roi.step_m);
+  std::vector<Eigen::Vector3d> kept;
+  for (const Eigen::Vector3d& p : scene.roi.points)
+    if (!solids.Contains(p)) kept.push_back(p);
+  if (kept.empty())
+    throw InputError(scene.source_path, 0, "roi.points_file",
+                     "every point lies in an exclusion or a room solid (got " +
+                         std::to_string(scene.roi.points.size()) + " points)");
+  return MakeSamples(kept);
 }
 
 // Runs `read` with stderr (fd 2) going to a temporary file and returns what was
@@ -386,6 +405,7 @@ RoiSamples MakeSamples(const std::vector<Eigen::Vector3d>& points) {
 }
 
 RoiSamples SampleRoi(const geometry::Scene& scene) {
+  if (!scene.roi.points.empty()) return SamplePointList(scene);
   double step = scene.roi.step_m;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   std::vector<GridPoint> pts;
@@ -399,8 +419,10 @@ RoiSamples SampleRoi(const geometry::Scene& scene) {
   }
   if (pts.empty())
     throw InputError(scene.source_path, 0, "roi",
-                     "no grid points inside the ROI shapes after removing exclusions and "
-                     "room solids (got 0 points)");
+                     std::string("no grid points inside the ROI shapes after removing "
+                                 "exclusions and room solids") +
+                         (scene.roi.from_room ? " and the from_room clearances" : "") +
+                         " (got 0 points)");
   SortGrid(&pts);
   return Pack(pts, step, origin);
 }

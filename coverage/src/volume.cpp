@@ -248,6 +248,7 @@ CellOccluders MakeCellOccluders(const geometry::Room& room,
       AppendGeneral(geometry::Triangulate(p), &out);
   }
   for (const auto& m : room.meshes) AppendGeneral(m, &out);
+  if (room.shell) AppendGeneral(geometry::Triangulate(*room.shell), &out);
   for (const auto& e : exclusions)
     if (e.yaw == 0.0) out.removed.push_back(AxisAligned(e));
   return out;

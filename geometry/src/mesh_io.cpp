@@ -3,6 +3,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Intersections_2/Segment_2_Segment_2.h>
 #include <CGAL/Polygon_2_algorithms.h>
 
 #include <algorithm>
@@ -109,6 +110,18 @@ bool IsSimplePolygon(const std::vector<Eigen::Vector2d>& xy) {
   for (const auto& p : xy) points.emplace_back(p.x(), p.y());
   const Kernel traits{};
   return CGAL::is_simple_2(points.begin(), points.end(), traits);
+}
+
+bool BoundariesMeet(const std::vector<Eigen::Vector2d>& a,
+                    const std::vector<Eigen::Vector2d>& b) {
+  const auto segment = [](const std::vector<Eigen::Vector2d>& r, size_t i) {
+    const Eigen::Vector2d &p = r[i], &q = r[(i + 1) % r.size()];
+    return Kernel::Segment_2({p.x(), p.y()}, {q.x(), q.y()});
+  };
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j)
+      if (CGAL::do_intersect(segment(a, i), segment(b, j))) return true;
+  return false;
 }
 
 }  // namespace detail

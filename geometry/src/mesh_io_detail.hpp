@@ -13,4 +13,9 @@ namespace vantage::geometry::detail {
 // touching or collinear-overlapping edges are detected reliably.
 bool IsSimplePolygon(const std::vector<Eigen::Vector2d>& xy);
 
+// True when an edge of polygon `a` and an edge of polygon `b` share a point
+// (cross, touch or overlap), with exact predicates.
+bool BoundariesMeet(const std::vector<Eigen::Vector2d>& a,
+                    const std::vector<Eigen::Vector2d>& b);
+
 }  // namespace vantage::geometry::detail

@@ -148,6 +148,7 @@ TriangleMesh Room::Triangulate() const {
   for (const auto& b : boxes) all.Append(geometry::Triangulate(b));
   for (const auto& p : prisms) all.Append(geometry::Triangulate(p));
   for (const auto& m : meshes) all.Append(m);
+  if (shell) all.Append(geometry::Triangulate(*shell));
   return all;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "mesh_io_detail.hpp"
+#include "points_io.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/detail/yaml_reader.hpp"
 #include "vantage/geometry/units.hpp"
@@ -112,9 +113,58 @@ Box ParseBox(const Value& v, const std::string& default_name) {
   return box;
 }
 
+// `a` lies in `b`'s interior (their boundaries do not meet): true when a
+// vertex of `a` does.
+bool PolygonInside(const std::vector<Eigen::Vector2d>& a,
+                   const std::vector<Eigen::Vector2d>& b) {
+  return !detail::BoundariesMeet(a, b) && InPolygonXy(b, a.front(), 0.0);
+}
+
+// `room.shell`: floor polygon(s), holes, ceiling height (shell.hpp).
+RoomShell ParseShell(const Value& v) {
+  const Map m(v, {"floor", "holes", "ceiling"});
+  RoomShell shell;
+  const Value floor = m.Need("floor");
+  const std::vector<Value> items = floor.List();
+  // One polygon [[x, y], ...] or several [[[x, y], ...], ...].
+  const bool several = !items.empty() && items[0].node().IsSequence() &&
+                       items[0].node().size() > 0 && items[0].node()[0].IsSequence();
+  std::vector<Value> floor_values = several ? items : std::vector<Value>{floor};
+  for (const Value& f : floor_values) {
+    shell.floors.push_back(ParsePolygon(f));
+    for (size_t j = 0; j + 1 < shell.floors.size(); ++j) {
+      const auto &a = shell.floors[j], &b = shell.floors.back();
+      if (detail::BoundariesMeet(a, b) || PolygonInside(a, b) || PolygonInside(b, a))
+        f.Fail("floor polygons overlap or touch: polygon " +
+               std::to_string(shell.floors.size() - 1) + " meets polygon " +
+               std::to_string(j) + " (got " + std::to_string(b.size()) + " vertices)");
+    }
+  }
+  if (auto holes = m.Get("holes")) {
+    for (const Value& h : holes->List()) {
+      std::vector<Eigen::Vector2d> hole = ParsePolygon(h);
+      if (std::none_of(shell.floors.begin(), shell.floors.end(),
+                       [&](const auto& f) { return PolygonInside(hole, f); }))
+        h.Fail(
+            "a hole must lie inside a floor polygon without touching its edges (got "
+            "first vertex [" +
+            Num(hole[0].x()) + ", " + Num(hole[0].y()) + "])");
+      for (const auto& other : shell.holes)
+        if (detail::BoundariesMeet(hole, other) || PolygonInside(hole, other) ||
+            PolygonInside(other, hole))
+          h.Fail("holes overlap or touch (got first vertex [" + Num(hole[0].x()) + ", " +
+                 Num(hole[0].y()) + "])");
+      shell.holes.push_back(std::move(hole));
+    }
+  }
+  shell.ceiling_m = m.Need("ceiling").Positive();
+  return shell;
+}
+
 Room ParseRoom(const Value& v) {
-  const Map m(v, {"boxes", "prisms", "meshes"});
+  const Map m(v, {"boxes", "prisms", "meshes", "shell"});
   Room room;
+  if (auto shell = m.Get("shell")) room.shell = ParseShell(*shell);
   if (auto boxes = m.Get("boxes")) {
     for (const Value& b : boxes->List()) room.boxes.push_back(ParseBox(b, b.path()));
   }
@@ -393,21 +443,9 @@ void CheckOctomapHeader(const Value& file, const std::string& path, bool binary)
 
 // Grid cells per axis of the shapes' bounding box (what SampleRoi walks);
 // zero when the ROI has no boxes or polygons (an OctoMap only).
-Eigen::Vector3d GridCells(const RoiSpec& roi) {
-  if (roi.boxes.empty() && roi.polygons.empty()) return Eigen::Vector3d::Zero();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
-  for (const RoiBox& b : roi.boxes) {
-    lo = lo.cwiseMin(b.min);
-    hi = hi.cwiseMax(b.max);
-  }
-  for (const RoiPolygon& poly : roi.polygons) {
-    for (const Eigen::Vector2d& xy : poly.xy) {
-      lo.head<2>() = lo.head<2>().cwiseMin(xy);
-      hi.head<2>() = hi.head<2>().cwiseMax(xy);
-    }
-    lo.z() = std::min(lo.z(), poly.z_min);
-    hi.z() = std::max(hi.z(), poly.z_max);
-  }
+Eigen::Vector3d GridCells(const RoiSpec& roi, const Room& room) {
+  Eigen::Vector3d lo, hi;
+  if (!RoiShapeBounds(roi, room, &lo, &hi)) return Eigen::Vector3d::Zero();
   Eigen::Vector3d cells;
   for (int a = 0; a < 3; ++a)
     cells[a] = std::floor((hi[a] - lo[a]) / roi.step_m + 1e-9) + 1.0;
@@ -416,8 +454,8 @@ Eigen::Vector3d GridCells(const RoiSpec& roi) {
 
 // Refuses, at `step`, a grid with more points than the memory budget holds at
 // kRoiPointBytes each.
-void CheckRoiSize(const RoiSpec& roi, const Value& step) {
-  const Eigen::Vector3d cells = GridCells(roi);
+void CheckRoiSize(const RoiSpec& roi, const Room& room, const Value& step) {
+  const Eigen::Vector3d cells = GridCells(roi, room);
   const double points = cells.prod();
   const size_t limit = BudgetCount(kRoiPointBytes);
   if (points > static_cast<double>(limit))
@@ -429,10 +467,83 @@ void CheckRoiSize(const RoiSpec& roi, const Value& step) {
               Num(roi.step_m) + " m): use a coarser step");
 }
 
-RoiSpec ParseRoi(const Value& v) {
-  const Map m(v, {"step", "boxes", "polygons", "exclude", "octomap"});
+// `roi.from_room` (RoiFromRoom in scene.hpp); the room must have a shell.
+RoiFromRoom ParseFromRoom(const Value& v, const Room& room) {
+  const Map m(v, {"clearance_m", "obstacle_clearance_m", "z"});
+  if (!room.shell)
+    v.Fail("needs room.shell: the ROI is the shell's floor minus clearances");
+  RoiFromRoom f;
+  std::tie(f.z_min, f.z_max) = m.Need("z").Range(/*strict=*/false);
+  if (auto o = m.Get("obstacle_clearance_m"))
+    f.obstacle_clearance_m = o->NumberAtLeast(0);
+  const std::optional<Value> c = m.Get("clearance_m");
+  if (c) f.clearance_m = c->NumberAtLeast(0.0);
+  // The widest inscribed circle, estimated on a 256 x 256 grid over the floor:
+  // a clearance beyond it leaves no floor at all.
+  const auto [lo, hi] = room.shell->Bounds();
+  double widest = 0.0;
+  for (int j = 0; j <= 256; ++j)
+    for (int i = 0; i <= 256; ++i) {
+      const Eigen::Vector2d p = lo + (hi - lo).cwiseProduct(Eigen::Vector2d(i, j) / 256);
+      if (room.shell->ContainsXy(p, 0.0))
+        widest = std::max(widest, room.shell->DistanceToWalls(p));
+    }
+  // The estimate is low by at most half a sample cell's diagonal.
+  widest += 0.5 * (hi - lo).norm() / 256;
+  if (f.clearance_m > widest) {
+    const std::string problem =
+        "leaves no floor: no point of the floor is that far from every wall (the "
+        "widest is about " +
+        Num(widest) + " m; got " + Num(f.clearance_m) + ")";
+    if (c) c->Fail(problem);
+    v.Fail("clearance_m: " + problem);
+  }
+  return f;
+}
+
+// `roi.origin`: [x, y, z] or `cell_centred`.
+void ParseOrigin(const Value& v, RoiSpec* roi) {
+  if (v.node().IsScalar()) {
+    v.OneOf({"cell_centred"});
+    roi->origin_mode = GridOrigin::kCellCentred;
+    return;
+  }
+  if (!v.node().IsSequence() || v.node().size() != 3)
+    v.FailGot("expected [x, y, z] or cell_centred");
+  roi->origin = v.Vec3();
+  roi->origin_mode = GridOrigin::kExplicit;
+}
+
+// `roi.points_file`: read now, so its errors carry its own file and line.
+void ParsePointsFile(const Value& file, RoiSpec* roi) {
+  const std::string path = ExistingFile(file);
+  detail::PointList list = detail::LoadPointList(path, file.path());
+  if (list.points.empty())
+    file.Fail("the points file has no points (got " + Quoted(file.String()) + ")");
+  roi->points_file = path;
+  roi->points = std::move(list.points);
+  roi->weights = std::move(list.weights);
+}
+
+RoiSpec ParseRoi(const Value& v, const Room& room) {
+  const Map m(v, {"step", "boxes", "polygons", "exclude", "octomap", "from_room",
+                  "origin", "points_file"});
   RoiSpec roi;
+  if (auto pf = m.Get("points_file")) {
+    for (const char* other : {"boxes", "polygons", "octomap", "from_room", "origin"})
+      if (m.Has(other))
+        m.Need(other).Fail(std::string("cannot be combined with points_file: the "
+                                       "points file is the whole ROI (got ") +
+                           other + ")");
+    ParsePointsFile(*pf, &roi);
+    if (auto step = m.Get("step")) roi.step_m = step->Positive();
+    if (auto ex = m.Get("exclude"))
+      for (const Value& b : ex->List()) roi.exclusions.push_back(ParseBox(b, b.path()));
+    return roi;
+  }
   roi.step_m = m.Need("step").Positive();
+  if (auto f = m.Get("from_room")) roi.from_room = ParseFromRoom(*f, room);
+  if (auto o = m.Get("origin")) ParseOrigin(*o, &roi);
   if (auto boxes = m.Get("boxes")) {
     for (const Value& b : boxes->List()) {
       const Map bm(b, {"min", "max"});
@@ -476,13 +587,15 @@ RoiSpec ParseRoi(const Value& v) {
                               ? OctomapCells::kFree
                               : OctomapCells::kOccupied;
   }
-  if (roi.boxes.empty() && roi.polygons.empty() && !roi.octomap_file)
-    v.Fail("empty region of interest: give at least one of boxes, polygons or octomap");
-  CheckRoiSize(roi, m.Need("step"));
+  if (roi.boxes.empty() && roi.polygons.empty() && !roi.octomap_file && !roi.from_room)
+    v.Fail(
+        "empty region of interest: give at least one of boxes, polygons, from_room, "
+        "octomap or points_file");
+  CheckRoiSize(roi, room, m.Need("step"));
   return roi;
 }
 
-Requirements ParseRequirements(const Value& v, const RoiSpec& roi) {
+Requirements ParseRequirements(const Value& v, const RoiSpec& roi, const Room& room) {
   const Map m(v, {"k", "occlusion", "face"});
   Requirements r;
   if (auto k = m.Get("k")) {
@@ -500,7 +613,7 @@ Requirements ParseRequirements(const Value& v, const RoiSpec& roi) {
       const double step_deg = s->NumberIn(0.0, 180.0, true, " deg");
       r.face.direction_step_rad = DegToRad(step_deg);
       // Face elements: (at most) every grid column x every direction.
-      const Eigen::Vector3d cells = GridCells(roi);
+      const Eigen::Vector3d cells = GridCells(roi, room);
       const double elements = std::ceil(360.0 / step_deg) * cells.x() * cells.y();
       const size_t limit = BudgetCount(kFaceElementBytes);
       if (elements > static_cast<double>(limit))
@@ -540,9 +653,9 @@ Scene ParseRoot(const Source& source, const YAML::Node& root) {
   scene.rails = ParseRails(m.Need("rails"));
   scene.camera = ParseCamera(m.Need("camera"));
   if (auto b = m.Get("bounds")) scene.bounds = ParseBounds(*b);
-  scene.roi = ParseRoi(m.Need("roi"));
+  scene.roi = ParseRoi(m.Need("roi"), scene.room);
   if (auto r = m.Get("requirements"))
-    scene.requirements = ParseRequirements(*r, scene.roi);
+    scene.requirements = ParseRequirements(*r, scene.roi, scene.room);
   return scene;
 }
 

@@ -205,6 +205,15 @@ void DrawScene(cairo_t* cr, const Canvas& cv, const geometry::Scene& scene,
     };
     for (const auto& box : scene.room.boxes) solid(box.FloorCorners());
     for (const auto& prism : scene.room.prisms) solid(prism.xy);
+    if (scene.room.shell) {  // the floor outline: the walls
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      cairo_set_line_width(cr, 2.0);
+      for (const auto* rings : {&scene.room.shell->floors, &scene.room.shell->holes})
+        for (const auto& ring : *rings) {
+          Polygon(cr, cv, ring);
+          cairo_stroke(cr);
+        }
+    }
   }
   // ROI outline (solid) and exclusions (dashed).
   cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);

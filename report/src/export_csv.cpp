@@ -50,6 +50,9 @@ Eigen::AlignedBox2d PlanExtent(const geometry::Scene& scene) {
   }
   for (const auto& p : scene.room.prisms)
     for (const auto& v : p.xy) box.extend(v);
+  if (scene.room.shell)
+    for (const auto& f : scene.room.shell->floors)
+      for (const auto& v : f) box.extend(v);
   for (const auto& m : scene.room.meshes)
     for (const auto& v : m.vertices) box.extend(Eigen::Vector2d(v.x(), v.y()));
   for (const auto& b : scene.roi.boxes) {

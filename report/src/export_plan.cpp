@@ -330,6 +330,18 @@ void DrawRoom(cairo_t* cr, const PlanData& d, const View& v) {
       Polyline(cr, {pa, pb, pc}, true);
       cairo_stroke(cr);
     }
+  // The room shell: its floor outline is the walls.
+  if (room.shell) {
+    SetColour(cr, {0.1, 0.1, 0.1});
+    cairo_set_line_width(cr, 1.4);
+    for (const auto* rings : {&room.shell->floors, &room.shell->holes})
+      for (const auto& ring : *rings) {
+        std::vector<Vector2d> pts;
+        for (const auto& w : ring) pts.push_back(v.P(w));
+        Polyline(cr, pts, true);
+        cairo_stroke(cr);
+      }
+  }
   auto solid = [&](const std::vector<Vector2d>& world) {
     std::vector<Vector2d> pts;
     for (const auto& w : world) pts.push_back(v.P(w));

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "test_scenes.hpp"
 
@@ -162,6 +164,59 @@ TEST(RayCaster, EmptyMeshNeverOccludes) {
   std::vector<uint8_t> a(40, 1);
   embree.Occluded({0, 0, 0}, x.data(), y.data(), z.data(), 40, a.data());
   EXPECT_EQ(std::count(a.begin(), a.end(), 0), 40);
+}
+
+// A camera mounted on a wall of the room shell (exactly on the wall's plane) is
+// not occluded by that wall: kSegmentEpsilon shortens every segment at its
+// origin. The L is two rectangles A = [0, 6] x [0, 3] and B = [0, 3] x [0, 6];
+// from a wall of A every point of A is in plain sight, and a point of B behind
+// the inner corner is hidden by the wall x = 3.
+TEST(ShellOcclusion, WallMountedCamerasSeeTheirOwnWing) {
+  geometry::Room room;
+  geometry::RoomShell shell;
+  shell.floors = {{{0, 0}, {6, 0}, {6, 3}, {3, 3}, {3, 6}, {0, 6}}};
+  shell.ceiling_m = 2.8;
+  room.shell = shell;
+  const geometry::TriangleMesh mesh = room.Triangulate();
+  const EmbreeRayCaster embree(mesh);
+  const NaiveRayCaster naive(mesh);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> ux(0.3f, 5.7f), uy(0.3f, 2.7f), uz(0.5f, 2.0f);
+  std::vector<float> tx, ty, tz;
+  for (int n = 0; n < 500; ++n) {
+    tx.push_back(ux(rng));
+    ty.push_back(uy(rng));
+    tz.push_back(uz(rng));
+  }
+  // On the walls of A (and its corners, the L's inner corner included), just
+  // below the ceiling and at mid height.
+  const std::vector<Eigen::Vector2f> mounts = {
+      {0, 0}, {2.5f, 0}, {6, 0}, {6, 1.7f}, {6, 3}, {4.4f, 3}, {3, 3}, {0, 1.3f}, {0, 3}};
+  std::vector<uint8_t> hit(tx.size()), ref(tx.size());
+  for (const auto& m : mounts)
+    for (const float z : {2.6f, 1.2f}) {
+      const Eigen::Vector3f o(m.x(), m.y(), z);
+      embree.Occluded(o, tx.data(), ty.data(), tz.data(), tx.size(), hit.data());
+      naive.Occluded(o, tx.data(), ty.data(), tz.data(), tx.size(), ref.data());
+      for (size_t i = 0; i < tx.size(); ++i) {
+        EXPECT_EQ(hit[i], 0) << "camera " << o.transpose() << " target " << tx[i] << " "
+                             << ty[i] << " " << tz[i];
+        EXPECT_EQ(ref[i], 0);
+      }
+    }
+  // Behind the inner corner: hidden (both casters).
+  const float bx = 1.5f, by = 5.5f, bz = 1.0f;
+  uint8_t behind = 0;
+  embree.Occluded({6, 1.5f, 2.6f}, &bx, &by, &bz, 1, &behind);
+  EXPECT_EQ(behind, 1);
+  naive.Occluded({6, 1.5f, 2.6f}, &bx, &by, &bz, 1, &behind);
+  EXPECT_EQ(behind, 1);
+  // Outside the room through a wall, and through the ceiling: hidden.
+  const float ox = 7.0f, oy = 1.5f, oz = 1.0f, cz = 3.5f;
+  embree.Occluded({3, 1.5f, 1.5f}, &ox, &oy, &oz, 1, &behind);
+  EXPECT_EQ(behind, 1);
+  embree.Occluded({3, 1.5f, 1.5f}, &ox, &oy, &cz, 1, &behind);
+  EXPECT_EQ(behind, 1);
 }
 
 }  // namespace

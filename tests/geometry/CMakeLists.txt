@@ -7,5 +7,10 @@ vantage_test(geometry_tests
     rail_test.cpp
     room_test.cpp
     scene_io_test.cpp
+    scene_io_room_test.cpp
+    shell_test.cpp
+    points_io_test.cpp
     yaml_reader_test.cpp
   LIBS vantage::geometry)
+# points_io_test reads the private points_io.hpp.
+target_include_directories(geometry_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "scene_text.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/limits.hpp"
@@ -38,21 +39,8 @@ roi:
     - {min: [0, 0, 0.5], max: [4, 3, 2]}
 )";
 
-// `text` with the single occurrence of `from` replaced by `to`.
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "not in the scene: " << from;
-  if (at == std::string::npos) return text;
-  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << "ambiguous: " << from;
-  return text.replace(at, from.size(), to);
-}
-
-// 1-based line of the first occurrence of `marker`.
-int LineOf(const std::string& text, const std::string& marker) {
-  const size_t at = text.find(marker);
-  EXPECT_NE(at, std::string::npos) << marker;
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
-}
+using testing::LineOf;
+using testing::Replace;
 
 std::string TestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -3,8 +3,11 @@
 // primitive can be turned into triangles for ray casting.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "vantage/geometry/shell.hpp"
 
 namespace vantage::geometry {
 
@@ -46,9 +49,13 @@ struct Room {
   std::vector<Box> boxes;
   std::vector<ExtrudedPolygon> prisms;
   std::vector<TriangleMesh> meshes;  // loaded from files (OBJ/PLY/OFF/STL)
+  std::optional<RoomShell> shell;    // walls, floor and ceiling (shell.hpp)
 
-  bool empty() const { return boxes.empty() && prisms.empty() && meshes.empty(); }
-  // Everything as one triangle soup (for Embree and the naive reference).
+  bool empty() const {
+    return boxes.empty() && prisms.empty() && meshes.empty() && !shell;
+  }
+  // Everything as one triangle soup (for Embree and the naive reference), the
+  // shell included.
   TriangleMesh Triangulate() const;
   // True when p is inside a box or prism (meshes are surfaces: not tested).
   bool InsideSolid(const Eigen::Vector3d& p_world) const;

@@ -38,17 +38,52 @@ struct RoiPolygon {  // floor polygon with a z range
 
 enum class OctomapCells { kFree, kOccupied };
 
+// `roi.from_room`: the room shell's floor (room.shell) eroded in xy by
+// `clearance_m` from every wall and by `obstacle_clearance_m` from every
+// obstacle's footprint (room boxes, prisms and mesh triangles that reach into
+// [z_min, z_max]), extruded over [z_min, z_max]. Euclidean distances, so convex
+// corners of an obstacle and reflex corners of the floor erode to arcs. A point
+// is in it when its xy lies on the floor (ContainsXy), its distance to every
+// wall is >= clearance_m and to every footprint >= obstacle_clearance_m (both
+// up to the ROI's kShapeTolerance * step, i.e. boundaries included).
+struct RoiFromRoom {
+  double clearance_m = 0.3;
+  double obstacle_clearance_m = 0.2;
+  double z_min = 0.0;
+  double z_max = 0.0;
+};
+
+// Where the grid lattice lies. kMinCorner: lattice origin = the minimum corner
+// of the union of the shapes' bounding boxes. kCellCentred: that corner + step/2
+// on every axis. kExplicit: `origin`, anywhere (the lattice is every
+// origin + (i, j, k) * step, i, j, k any integers).
+enum class GridOrigin { kMinCorner, kCellCentred, kExplicit };
+
 // Region of interest: grid points (x0 + i*step, y0 + j*step, z0 + k*step) inside
-// any box/polygon, minus exclusions and room solids. Grid origin: the minimum
-// corner of the union of the shapes. Points on a shape's boundary are included.
+// any box/polygon/from_room region, minus exclusions and room solids. Points on
+// a shape's boundary are included. Or, with points_file, the file's points
+// (not a grid) minus exclusions and room solids.
 struct RoiSpec {
   double step_m = 0.1;
   std::vector<RoiBox> boxes;
   std::vector<RoiPolygon> polygons;
+  std::optional<RoiFromRoom> from_room;  // needs room.shell
   std::vector<Box> exclusions;
   std::optional<std::string> octomap_file;  // absolute path after loading
   OctomapCells octomap_cells = OctomapCells::kFree;
+  GridOrigin origin_mode = GridOrigin::kMinCorner;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // kExplicit only, world, m
+  // `roi.points_file` (CSV or PLY), read at load time: world points, m, and
+  // their weights (the CSV `weights` column, else empty; kept for later use).
+  std::optional<std::string> points_file;  // absolute path
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> weights;
 };
+
+// The bounding box of the ROI's grid shapes (boxes, polygons, from_room: the
+// shell's floor bounds over [z_min, z_max]); false when there are none.
+bool RoiShapeBounds(const RoiSpec& roi, const Room& room, Eigen::Vector3d* lo,
+                    Eigen::Vector3d* hi);
 
 struct FaceRequirement {
   bool enabled = false;
