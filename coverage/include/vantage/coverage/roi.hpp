@@ -45,11 +45,11 @@ struct RoiSamples {
   }
 };
 
-// Grid points of scene.roi: (origin + i*step, ...) with origin the minimum corner
-// of the union of boxes and polygons; points inside (boundary included) any box
-// or polygon (xy polygon, z in [z_min, z_max]), minus points inside exclusions
-// and room solids (boxes and prisms of scene.room, closed: as
-// Room::InsideSolid, with the kShapeTolerance rule).
+// Grid points of scene.roi: lattice points (roi.origin_mode, scene.hpp) in the
+// shapes' bounding box and inside (boundary included) any box, polygon (xy, z in
+// [z_min, z_max]) or from_room region, minus points inside exclusions and room
+// solids (boxes and prisms of scene.room, closed: as Room::InsideSolid, with the
+// kShapeTolerance rule). With roi.points: those points (not a grid), same removal.
 // With roi.octomap_file: the free (or occupied, per roi.octomap_cells) leaf cells
 // of the OctoMap .bt/.ot file, expanded to the tree resolution, as cell centres;
 // step_m = resolution, origin = the smallest cell centre. If boxes/polygons are
