@@ -44,8 +44,8 @@ TEST(LOffice, ShellSceneAndHandWrittenScenePlanTheSameCount) {
   for (const char* layout : {"a.json", "b.json"}) {
     long long sum_n[2] = {-1, -2};
     int i = 0;
-    for (const std::string scene : {src + "/examples/l-office/scene.yaml",
-                                    src + "/tests/data/l-office-by-hand.yaml"}) {
+    for (const std::string& scene : {src + "/examples/l-office/scene.yaml",
+                                     src + "/tests/data/l-office-by-hand.yaml"}) {
       const CliResult c = RunVantage({"check", scene, dir / layout, "--json"}, dir);
       EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
       if (c.exit_code == 0)
