@@ -352,5 +352,21 @@ TEST(CountVolume, PartitionsTheCells) {
   EXPECT_EQ(v2.uncovered, 4u);
 }
 
+// The room shell's walls are occluders of the volume test too: a cell behind
+// the L's inner wall may be occluded, one in plain sight of a wall-mounted
+// camera is not.
+TEST(CellOccluders, IncludeTheRoomShell) {
+  geometry::Room room;
+  geometry::RoomShell shell;
+  shell.floors = {{{0, 0}, {6, 0}, {6, 3}, {3, 3}, {3, 6}, {0, 6}}};
+  shell.ceiling_m = 2.8;
+  room.shell = shell;
+  const CellOccluders occ = MakeCellOccluders(room);
+  EXPECT_EQ(occ.num_triangles(), geometry::Triangulate(shell).num_triangles());
+  const Eigen::Vector3d wall_camera(6.0, 1.5, 2.6);
+  EXPECT_FALSE(CellMayBeOccluded(occ, wall_camera, {4.0, 1.5, 1.0}, 0.05));
+  EXPECT_TRUE(CellMayBeOccluded(occ, wall_camera, {1.5, 5.5, 1.0}, 0.05));
+}
+
 }  // namespace
 }  // namespace vantage::coverage
