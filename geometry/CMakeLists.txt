@@ -10,6 +10,7 @@ vantage_module(geometry SOURCES
   src/room.cpp
   src/scene.cpp
   src/scene_io.cpp
+  src/surface.cpp
   src/units.cpp
   src/yaml_reader.cpp
 )

@@ -19,9 +19,9 @@
 #include "progress.hpp"
 #include "signals.hpp"
 #include "vantage/coverage/engine.hpp"
+#include "vantage/coverage/face.hpp"
 #include "vantage/coverage/report.hpp"
 #include "vantage/coverage/volume.hpp"
-#include "vantage/coverage/face.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
@@ -294,6 +294,9 @@ int RunPlan(const PlanArgs& a) {
   SetMemoryBudgetBytes(memory_limit);
   const geometry::Scene scene = geometry::LoadScene(a.scene_path);
   const bool face = a.face || scene.requirements.face.enabled;
+  if (a.method == "paper" && !scene.surfaces.empty())
+    throw vantage::InputError(a.scene_path, 0, "surfaces",
+                              "not supported by --method paper, use setcover");
   if (a.volume && face)
     throw vantage::InputError(a.scene_path, 0, "--volume",
                               "volume coverage is not for face mode (--face or the "

@@ -69,6 +69,30 @@ void PrintSummary(const geometry::Scene& scene, const coverage::RoiSamples& roi)
               << (rail.inward() == geometry::InwardSide::kLeft ? "left" : "right") << ", "
               << DescribeHeights(rail) << "\n";
   }
+  // Rails and surfaces with bounds of their own (not the global ones).
+  auto angles = [](const geometry::StateBounds& b) {
+    return Format("pitch %.1f to %.1f deg, ", RadToDeg(b.pitch_min),
+                  RadToDeg(b.pitch_max)) +
+           Format("yaw offset %.1f to %.1f deg", RadToDeg(b.yaw_offset_min),
+                  RadToDeg(b.yaw_offset_max));
+  };
+  const std::string global = angles(scene.bounds);
+  for (size_t r = 0; r < scene.rails.size(); ++r)
+    if (angles(scene.RailBounds(r)) != global)
+      std::cout << "  " << scene.rails[r].id()
+                << " bounds: " << angles(scene.RailBounds(r)) << "\n";
+  if (!scene.surfaces.empty()) {
+    std::cout << "surfaces      " << scene.surfaces.size() << "\n";
+    for (size_t f = 0; f < scene.surfaces.size(); ++f) {
+      const geometry::Surface& s = scene.surfaces[f];
+      std::cout << "  " << s.id() << ": "
+                << (s.kind() == geometry::SurfaceKind::kCeiling ? "ceiling" : "patch")
+                << ", " << Plural(s.polygon_uv().size(), "corner", "corners") << ", "
+                << geometry::SurfaceGrid(s, s.spacing_m()).size() << " positions at "
+                << Format("%.3f m", s.spacing_m()) << "; "
+                << angles(scene.SurfaceBounds(f)) << "\n";
+    }
+  }
   const geometry::CameraModel& cam = scene.camera;
   std::cout << "camera        " << cam.name << ", " << cam.width_px << " x "
             << cam.height_px << " px\n";

@@ -163,9 +163,36 @@ Room ParseRoom(const Value& v) {
   return room;
 }
 
-Rail ParseRail(const Value& v) {
-  const Map m(v, {"id", "vertices", "height", "closed", "inward", "corner_zone_m"});
+// `defaults` supplies every key the map leaves out.
+StateBounds ParseBounds(const Value& v, const StateBounds& defaults) {
+  const Map m(v, {"pitch_deg", "yaw_offset_deg", "readjust"});
+  StateBounds b = defaults;
+  auto range_in = [](const Value& r, double lo, double hi) {
+    const auto [a, c] = r.Range(/*strict=*/false);
+    if (a < lo || c > hi)
+      r.Fail("must lie within [" + Num(lo) + ", " + Num(hi) + "] deg (got [" + Num(a) +
+             ", " + Num(c) + "])");
+    return std::make_pair(DegToRad(a), DegToRad(c));
+  };
+  if (auto p = m.Get("pitch_deg"))
+    std::tie(b.pitch_min, b.pitch_max) = range_in(*p, -90, 90);
+  if (auto y = m.Get("yaw_offset_deg"))
+    std::tie(b.yaw_offset_min, b.yaw_offset_max) = range_in(*y, -180, 180);
+  if (auto r = m.Get("readjust")) {
+    const Map rm(*r, {"s_m", "pitch_deg", "yaw_deg"});
+    if (auto s = rm.Get("s_m")) b.readjust_s_m = s->NumberAtLeast(0.0);
+    if (auto p = rm.Get("pitch_deg")) b.readjust_pitch = DegToRad(p->NumberAtLeast(0.0));
+    if (auto y = rm.Get("yaw_deg")) b.readjust_yaw = DegToRad(y->NumberAtLeast(0.0));
+  }
+  return b;
+}
+
+Rail ParseRail(const Value& v, const StateBounds& global, StateBounds* bounds) {
+  const Map m(
+      v, {"id", "vertices", "height", "closed", "inward", "corner_zone_m", "bounds"});
   const std::string id = m.Need("id").String();
+  *bounds = global;
+  if (auto b = m.Get("bounds")) *bounds = ParseBounds(*b, global);
   const Value vertices = m.Need("vertices");
   const std::vector<Value> items = vertices.List();
   if (items.size() < 2) vertices.FailGot("a rail needs at least 2 vertices");
@@ -266,11 +293,13 @@ Rail ParseRail(const Value& v) {
   return Rail(id, std::move(p), closed, inward, corner_zone);
 }
 
-std::vector<Rail> ParseRails(const Value& v) {
+std::vector<Rail> ParseRails(const Value& v, const StateBounds& global,
+                             std::vector<StateBounds>* bounds) {
   std::vector<Rail> rails;
   std::vector<int> lines;
   for (const Value& item : v.List(1)) {
-    rails.push_back(ParseRail(item));
+    bounds->emplace_back();
+    rails.push_back(ParseRail(item, global, &bounds->back()));
     for (size_t j = 0; j + 1 < rails.size(); ++j)
       if (rails[j].id() == rails.back().id())
         item.Fail("duplicate rail id (got " + Quoted(rails.back().id()) +
@@ -278,6 +307,122 @@ std::vector<Rail> ParseRails(const Value& v) {
     lines.push_back(item.line());
   }
   return rails;
+}
+
+// Largest distance of a corner from the plane through the corners (Newell's
+// normal through their centroid), m.
+double PlaneDeviation(const std::vector<Eigen::Vector3d>& c, Eigen::Vector3d* normal) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero(), centroid = Eigen::Vector3d::Zero();
+  for (size_t i = 0, k = c.size(); i < k; ++i) {
+    n += c[i].cross(c[(i + 1) % k]);
+    centroid += c[i];
+  }
+  centroid /= static_cast<double>(c.size());
+  *normal = n;
+  if (!(n.norm() > 0.0)) return 0.0;
+  n.normalize();
+  double worst = 0.0;
+  for (const Eigen::Vector3d& p : c)
+    worst = std::max(worst, std::abs((p - centroid).dot(n)));
+  return worst;
+}
+
+// Refuses, at `where`, a surface whose candidate grid is beyond the memory budget.
+void CheckSurfaceGrid(const Surface& surface, const Value& where) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (const Eigen::Vector2d& p : surface.polygon_uv()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Eigen::Vector2d cells = ((hi - lo) / surface.spacing_m()).array().floor() + 1.0;
+  const double positions = cells.prod();
+  const size_t limit = BudgetCount(kRoiPointBytes);
+  if (positions > static_cast<double>(limit))
+    where.Fail("the surface grid would have " + Num(positions) +
+               " positions, over the limit of " + std::to_string(limit) +
+               " for the memory budget (got spacing_m " + Num(surface.spacing_m()) +
+               "): use a coarser spacing");
+}
+
+// Defaults of a ceiling's bounds: it looks down, any way round.
+StateBounds CeilingDefaults(const StateBounds& global) {
+  StateBounds b = global;
+  b.pitch_min = DegToRad(60.0);
+  b.pitch_max = DegToRad(90.0);
+  b.yaw_offset_min = DegToRad(-180.0);
+  b.yaw_offset_max = DegToRad(180.0);
+  return b;
+}
+
+Surface ParseSurface(const Value& v, const StateBounds& global, StateBounds* bounds) {
+  const Map m(v, {"id", "ceiling", "corners", "spacing_m", "yaw_ref_deg", "bounds"});
+  const std::string id = m.Need("id").String();
+  double spacing = 0.5;
+  if (auto sp = m.Get("spacing_m")) spacing = sp->Positive();
+  double yaw_ref = 0.0;
+  if (auto y = m.Get("yaw_ref_deg"))
+    yaw_ref = DegToRad(y->NumberIn(-360.0, 360.0, true, " deg"));
+  const bool ceiling = m.Has("ceiling");
+  if (ceiling == m.Has("corners"))
+    v.Fail(ceiling ? "give either ceiling or corners, not both"
+                   : "a surface needs `ceiling: {xy, z}` or `corners: [[x, y, z], ...]`");
+  std::optional<Surface> surface;
+  if (ceiling) {
+    const Value c = m.Need("ceiling");
+    const Map cm(c, {"xy", "z"});
+    std::vector<Eigen::Vector2d> xy = ParsePolygon(cm.Need("xy"));
+    surface =
+        Surface::Ceiling(id, std::move(xy), cm.Need("z").Coordinate(), yaw_ref, spacing);
+    *bounds = CeilingDefaults(global);
+  } else {
+    const Value corners = m.Need("corners");
+    const std::vector<Value> items = corners.List();
+    if (items.size() < 3) corners.FailGot("a patch needs at least 3 corners");
+    std::vector<Eigen::Vector3d> c;
+    for (const Value& item : items) c.push_back(item.Vec3());
+    if (c.size() > 3 && c.front() == c.back()) c.pop_back();
+    Eigen::Vector3d n;
+    const double deviation = PlaneDeviation(c, &n);
+    double extent = 0.0;
+    for (const Eigen::Vector3d& p : c) extent = std::max(extent, (p - c[0]).norm());
+    if (!(n.norm() > 1e-12 * std::max(1.0, extent * extent)))
+      corners.Fail(
+          "the corners span no area: collinear, or a loop that cancels itself (got " +
+          std::to_string(c.size()) + " corners)");
+    if (deviation > 1e-6 * std::max(1.0, extent))
+      corners.Fail("the corners are not in one plane: a corner is " + Num(deviation) +
+                   " m off the plane (got " + std::to_string(c.size()) + " corners)");
+    if ((c[1] - c[0]).cross(n).norm() <= 0.0)
+      items[1].Fail("same point as corner 0: the first edge gives the u axis");
+    surface = Surface::Patch(id, std::move(c), yaw_ref, spacing);
+    if (!detail::IsSimplePolygon(surface->polygon_uv()))
+      corners.Fail(
+          "the patch is not simple: edges cross, touch or repeat a corner (got " +
+          std::to_string(surface->polygon_uv().size()) + " corners)");
+    *bounds = global;
+  }
+  if (auto b = m.Get("bounds")) *bounds = ParseBounds(*b, *bounds);
+  CheckSurfaceGrid(*surface, m.Has("spacing_m") ? m.Need("spacing_m") : v);
+  return *surface;
+}
+
+void ParseSurfaces(const Value& v, const StateBounds& global,
+                   const std::vector<Rail>& rails, Scene* scene) {
+  std::vector<int> lines;
+  for (const Value& item : v.List()) {
+    scene->surface_bounds.emplace_back();
+    scene->surfaces.push_back(ParseSurface(item, global, &scene->surface_bounds.back()));
+    const std::string& id = scene->surfaces.back().id();
+    for (size_t j = 0; j + 1 < scene->surfaces.size(); ++j)
+      if (scene->surfaces[j].id() == id)
+        item.Fail("duplicate surface id (got " + Quoted(id) + ", also used on line " +
+                  std::to_string(lines[j]) + ")");
+    for (const Rail& r : rails)
+      if (r.id() == id)
+        item.Fail("surface id " + Quoted(id) +
+                  " is also a rail id: a layout names its mount by id");
+    lines.push_back(item.line());
+  }
 }
 
 CameraModel ParseCamera(const Value& v) {
@@ -352,29 +497,6 @@ CameraModel ParseCamera(const Value& v) {
                           ? ""
                           : " (in the reduced FOV derived from the tolerances)"));
   return cam;
-}
-
-StateBounds ParseBounds(const Value& v) {
-  const Map m(v, {"pitch_deg", "yaw_offset_deg", "readjust"});
-  StateBounds b;
-  auto range_in = [](const Value& r, double lo, double hi) {
-    const auto [a, c] = r.Range(/*strict=*/false);
-    if (a < lo || c > hi)
-      r.Fail("must lie within [" + Num(lo) + ", " + Num(hi) + "] deg (got [" + Num(a) +
-             ", " + Num(c) + "])");
-    return std::make_pair(DegToRad(a), DegToRad(c));
-  };
-  if (auto p = m.Get("pitch_deg"))
-    std::tie(b.pitch_min, b.pitch_max) = range_in(*p, -90, 90);
-  if (auto y = m.Get("yaw_offset_deg"))
-    std::tie(b.yaw_offset_min, b.yaw_offset_max) = range_in(*y, -180, 180);
-  if (auto r = m.Get("readjust")) {
-    const Map rm(*r, {"s_m", "pitch_deg", "yaw_deg"});
-    if (auto s = rm.Get("s_m")) b.readjust_s_m = s->NumberAtLeast(0.0);
-    if (auto p = rm.Get("pitch_deg")) b.readjust_pitch = DegToRad(p->NumberAtLeast(0.0));
-    if (auto y = rm.Get("yaw_deg")) b.readjust_yaw = DegToRad(y->NumberAtLeast(0.0));
-  }
-  return b;
 }
 
 // OctoMap files start with a fixed comment line; checking it catches a wrong
@@ -525,8 +647,8 @@ void ParseUnits(const Value& v) {
 Scene ParseRoot(const Source& source, const YAML::Node& root) {
   if (root.IsNull()) throw InputError(source.file, 1, "", "the scene file is empty");
   const Value top(&source, root, "", 1);
-  const Map m(top, {"version", "name", "units", "room", "rails", "camera", "bounds",
-                    "roi", "requirements"});
+  const Map m(top, {"version", "name", "units", "room", "rails", "surfaces", "camera",
+                    "bounds", "roi", "requirements"});
   const Value version = m.Need("version");
   if (version.Integer() != kFormatVersion)
     version.FailGot("unsupported scene format version, expected " +
@@ -537,9 +659,12 @@ Scene ParseRoot(const Source& source, const YAML::Node& root) {
       m.Has("name") ? m.Need("name").String() : fs::path(source.file).stem().string();
   if (auto u = m.Get("units")) ParseUnits(*u);
   if (auto room = m.Get("room")) scene.room = ParseRoom(*room);
-  scene.rails = ParseRails(m.Need("rails"));
+  // The global bounds first: they are the defaults of every rail's and surface's.
+  if (auto b = m.Get("bounds")) scene.bounds = ParseBounds(*b, scene.bounds);
+  scene.rails = ParseRails(m.Need("rails"), scene.bounds, &scene.rail_bounds);
+  if (auto surfaces = m.Get("surfaces"))
+    ParseSurfaces(*surfaces, scene.bounds, scene.rails, &scene);
   scene.camera = ParseCamera(m.Need("camera"));
-  if (auto b = m.Get("bounds")) scene.bounds = ParseBounds(*b);
   scene.roi = ParseRoi(m.Need("roi"));
   if (auto r = m.Get("requirements"))
     scene.requirements = ParseRequirements(*r, scene.roi);

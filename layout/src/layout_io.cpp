@@ -130,13 +130,66 @@ using FailFn = std::function<void(const std::string& path, const std::string& pr
 
 std::string CameraPath(size_t i) { return detail::Element("cameras", i); }
 
+// False (after `fail`) when the camera's pose is not `expected` (the pose its
+// `mount` state gives: "rail" or "surface") within the tolerances.
+bool PoseMatches(const PlacedCamera& camera, const geometry::Pose& expected,
+                 const geometry::YawPitchRoll& want, const std::string& path,
+                 const char* mount, const FailFn& fail) {
+  const double offset = (camera.position - expected.translation()).norm();
+  if (offset > kRailPositionTolerance_m) {
+    fail(path + ".position",
+         std::string("does not match the ") + mount + " state: " + Num(offset * 1e3) +
+             " mm away (got " + FormatVector(camera.position) + ", " + mount +
+             " state gives " + FormatVector(expected.translation()) + ")");
+    return false;
+  }
+  const Eigen::AngleAxisd diff(expected.linear().transpose() *
+                               geometry::RotationFromYpr(camera.orientation));
+  if (std::abs(diff.angle()) > kRailAngleTolerance_rad) {
+    fail(path + ".yaw_deg", std::string("orientation does not match the ") + mount +
+                                " state: " + Num(RadToDeg(std::abs(diff.angle()))) +
+                                " deg apart (got yaw " +
+                                Num(RadToDeg(camera.orientation.yaw)) + ", pitch " +
+                                Num(RadToDeg(camera.orientation.pitch)) + ", roll " +
+                                Num(RadToDeg(camera.orientation.roll)) + "; " + mount +
+                                " state gives yaw " + Num(RadToDeg(want.yaw)) +
+                                ", pitch " + Num(RadToDeg(want.pitch)) + ", roll 0)");
+    return false;
+  }
+  return true;
+}
+
+// False (after `fail`) when a surface camera is not on its surface.
+bool CheckSurfaceCamera(const PlacedCamera& camera, const geometry::Scene& scene,
+                        const std::string& path, const FailFn& fail) {
+  const SurfacePlacement& placement = *camera.surface;
+  const geometry::Surface* surface = scene.FindSurface(placement.surface_id);
+  if (surface == nullptr) {
+    std::string ids;
+    for (const auto& f : scene.surfaces) ids += (ids.empty() ? "" : ", ") + f.id();
+    fail(path + ".surface.id",
+         "no such surface in the scene (got \"" + placement.surface_id +
+             "\", scene has: " + (ids.empty() ? "no surfaces" : ids) + ")");
+    return false;
+  }
+  const geometry::SurfaceState& state = placement.state;
+  if (!surface->Contains(state.u, state.v, kRailPositionTolerance_m)) {
+    fail(path + ".surface.u", "outside the surface's polygon (got u " + Num(state.u) +
+                                  ", v " + Num(state.v) + ")");
+    return false;
+  }
+  return PoseMatches(camera, surface->WorldTCamera(state), surface->Orientation(state),
+                     path, "surface", fail);
+}
+
 // The scene checks shared by FromJson (with lines) and ValidateAgainstScene.
 void CheckAgainstScene(const Layout& layout, const geometry::Scene& scene,
                        const FailFn& fail) {
   for (size_t i = 0; i < layout.cameras.size(); ++i) {
     const PlacedCamera& camera = layout.cameras[i];
-    if (!camera.rail) continue;
     const std::string path = CameraPath(i);
+    if (camera.surface && !CheckSurfaceCamera(camera, scene, path, fail)) return;
+    if (!camera.rail) continue;
     const geometry::Rail* rail = scene.FindRail(camera.rail->rail_id);
     if (rail == nullptr) {
       std::string ids;
@@ -153,35 +206,16 @@ void CheckAgainstScene(const Layout& layout, const geometry::Scene& scene,
                                  ", expected 0 to " + Num(rail->length()) + " m)");
       return;
     }
-    const geometry::Pose expected = rail->WorldTCamera(state);
-    const double offset = (camera.position - expected.translation()).norm();
-    if (offset > kRailPositionTolerance_m) {
-      fail(path + ".position", "does not match the rail state: " + Num(offset * 1e3) +
-                                   " mm away (got " + FormatVector(camera.position) +
-                                   ", rail state gives " +
-                                   FormatVector(expected.translation()) + ")");
+    if (!PoseMatches(camera, rail->WorldTCamera(state), rail->Orientation(state), path,
+                     "rail", fail))
       return;
-    }
-    const Eigen::AngleAxisd diff(expected.linear().transpose() *
-                                 geometry::RotationFromYpr(camera.orientation));
-    if (std::abs(diff.angle()) > kRailAngleTolerance_rad) {
-      const geometry::YawPitchRoll want = rail->Orientation(state);
-      fail(path + ".yaw_deg", "orientation does not match the rail state: " +
-                                  Num(RadToDeg(std::abs(diff.angle()))) +
-                                  " deg apart (got yaw " +
-                                  Num(RadToDeg(camera.orientation.yaw)) + ", pitch " +
-                                  Num(RadToDeg(camera.orientation.pitch)) + ", roll " +
-                                  Num(RadToDeg(camera.orientation.roll)) +
-                                  "; rail state gives yaw " + Num(RadToDeg(want.yaw)) +
-                                  ", pitch " + Num(RadToDeg(want.pitch)) + ", roll 0)");
-      return;
-    }
   }
 }
 
 PlacedCamera ReadCamera(const Reader& r, const json& v, const std::string& path) {
   r.RequireObject(v, path);
-  r.AllowedKeys(v, path, {"id", "position", "yaw_deg", "pitch_deg", "roll_deg", "rail"});
+  r.AllowedKeys(
+      v, path, {"id", "position", "yaw_deg", "pitch_deg", "roll_deg", "rail", "surface"});
   PlacedCamera camera;
   camera.id = r.String(r.Required(v, path, "id"), path + ".id");
   if (camera.id.empty()) r.Fail(path + ".id", "empty camera id");
@@ -213,6 +247,22 @@ PlacedCamera ReadCamera(const Reader& r, const json& v, const std::string& path)
     placement.state.yaw_offset = DegToRad(
         r.Number(r.Required(*rail, rp, "yaw_offset_deg"), rp + ".yaw_offset_deg"));
     camera.rail = placement;
+  }
+  if (const json* surface = r.Optional(v, "surface")) {
+    const std::string sp = path + ".surface";
+    if (camera.rail) r.Fail(sp, "a camera is on a rail or on a surface, not both");
+    r.RequireObject(*surface, sp);
+    r.AllowedKeys(*surface, sp, {"id", "u", "v", "pitch_deg", "yaw_offset_deg"});
+    SurfacePlacement placement;
+    placement.surface_id = r.String(r.Required(*surface, sp, "id"), sp + ".id");
+    if (placement.surface_id.empty()) r.Fail(sp + ".id", "empty surface id");
+    placement.state.u = r.Number(r.Required(*surface, sp, "u"), sp + ".u");
+    placement.state.v = r.Number(r.Required(*surface, sp, "v"), sp + ".v");
+    placement.state.pitch =
+        DegToRad(r.Number(r.Required(*surface, sp, "pitch_deg"), sp + ".pitch_deg"));
+    placement.state.yaw_offset = DegToRad(
+        r.Number(r.Required(*surface, sp, "yaw_offset_deg"), sp + ".yaw_offset_deg"));
+    camera.surface = placement;
   }
   return camera;
 }
@@ -401,6 +451,14 @@ std::string ValidateLayout(const Layout& layout) {
       if (!std::isfinite(s.s) || !std::isfinite(s.pitch) || !std::isfinite(s.yaw_offset))
         return path + ": rail state not finite";
     }
+    if (c.surface) {
+      if (c.rail) return path + ": on a rail and on a surface";
+      if (c.surface->surface_id.empty()) return path + ": empty surface id";
+      const auto& s = c.surface->state;
+      if (!std::isfinite(s.u) || !std::isfinite(s.v) || !std::isfinite(s.pitch) ||
+          !std::isfinite(s.yaw_offset))
+        return path + ": surface state not finite";
+    }
   }
   for (const auto& [key, value] : layout.metadata.stats)
     if (!std::isfinite(value)) return "metadata.stats." + key + ": not finite";
@@ -442,6 +500,13 @@ std::string ToJson(const Layout& layout) {
                      {"s", c.rail->state.s},
                      {"pitch_deg", FileDegrees(c.rail->state.pitch)},
                      {"yaw_offset_deg", FileDegrees(c.rail->state.yaw_offset)}};
+    }
+    if (c.surface) {
+      cam["surface"] = {{"id", c.surface->surface_id},
+                        {"u", c.surface->state.u},
+                        {"v", c.surface->state.v},
+                        {"pitch_deg", FileDegrees(c.surface->state.pitch)},
+                        {"yaw_offset_deg", FileDegrees(c.surface->state.yaw_offset)}};
     }
     cameras.push_back(std::move(cam));
   }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace vantage::planning {
 namespace {
@@ -61,27 +62,56 @@ std::vector<double> RailSSamples(const geometry::Rail& rail, double s_step_m,
   return out;
 }
 
+namespace {
+
+// The pitch and yaw samples of one mount's bounds.
+std::pair<std::vector<double>, std::vector<double>> AngleSamples(
+    const geometry::StateBounds& b, const CandidateGridOptions& options) {
+  std::vector<double> pitch =
+      options.single_pitch
+          ? std::vector<double>{0.5 * (b.pitch_min + b.pitch_max)}
+          : AxisSamples(b.pitch_min, b.pitch_max, options.pitch_step_rad);
+  return {std::move(pitch),
+          AxisSamples(b.yaw_offset_min, b.yaw_offset_max, options.yaw_step_rad)};
+}
+
+}  // namespace
+
 std::vector<Candidate> MakeCandidates(const geometry::Scene& scene,
                                       const CandidateGridOptions& options) {
   if (std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("candidate grid: " + e);
   if (scene.rails.empty())
     throw std::invalid_argument("candidate grid: the scene has no rails");
-  const auto& b = scene.bounds;
-  const std::vector<double> pitch =
-      options.single_pitch
-          ? std::vector<double>{0.5 * (b.pitch_min + b.pitch_max)}
-          : AxisSamples(b.pitch_min, b.pitch_max, options.pitch_step_rad);
-  const std::vector<double> yaw =
-      AxisSamples(b.yaw_offset_min, b.yaw_offset_max, options.yaw_step_rad);
   std::vector<Candidate> out;
   for (size_t r = 0; r < scene.rails.size(); ++r) {
+    const auto [pitch, yaw] = AngleSamples(scene.RailBounds(r), options);
     const std::vector<double> s =
         RailSSamples(scene.rails[r], options.s_step_m, options.include_vertices);
     out.reserve(out.size() + s.size() * pitch.size() * yaw.size());
     for (double sv : s)
       for (double p : pitch)
-        for (double y : yaw) out.push_back({static_cast<int>(r), {sv, p, y}});
+        for (double y : yaw) {
+          Candidate c;
+          c.rail = static_cast<int>(r);
+          c.state = {sv, p, y};
+          out.push_back(c);
+        }
+  }
+  for (size_t f = 0; f < scene.surfaces.size(); ++f) {
+    const geometry::Surface& surface = scene.surfaces[f];
+    const auto [pitch, yaw] = AngleSamples(scene.SurfaceBounds(f), options);
+    const std::vector<Eigen::Vector2d> uv =
+        geometry::SurfaceGrid(surface, surface.spacing_m());
+    out.reserve(out.size() + uv.size() * pitch.size() * yaw.size());
+    for (const Eigen::Vector2d& q : uv)
+      for (double p : pitch)
+        for (double y : yaw) {
+          Candidate c;
+          c.surface = static_cast<int>(f);
+          c.surface_state = {q.x(), q.y(), p, y};
+          out.push_back(c);
+        }
   }
   return out;
 }
@@ -94,16 +124,29 @@ size_t CountCandidates(const geometry::Scene& scene,
     if (!(span > 1e-12)) return 1.0;
     return std::max(1.0, std::ceil(span / step - 1e-9)) + 1.0;
   };
-  const auto& b = scene.bounds;
-  const double per_s =
-      (options.single_pitch ? 1.0
-                            : samples(b.pitch_min, b.pitch_max, options.pitch_step_rad)) *
-      samples(b.yaw_offset_min, b.yaw_offset_max, options.yaw_step_rad);
+  auto per_position = [&](const geometry::StateBounds& b) {
+    return (options.single_pitch
+                ? 1.0
+                : samples(b.pitch_min, b.pitch_max, options.pitch_step_rad)) *
+           samples(b.yaw_offset_min, b.yaw_offset_max, options.yaw_step_rad);
+  };
   double total = 0.0;
-  for (const geometry::Rail& rail : scene.rails) {
+  for (size_t r = 0; r < scene.rails.size(); ++r) {
+    const geometry::Rail& rail = scene.rails[r];
     const double s = std::floor(rail.length() / options.s_step_m) + 2.0 +
                      static_cast<double>(rail.cumulative_lengths().size());
-    total += s * per_s;
+    total += s * per_position(scene.RailBounds(r));
+  }
+  for (size_t f = 0; f < scene.surfaces.size(); ++f) {
+    // The polygon's bounding grid: an upper bound of SurfaceGrid's size.
+    const geometry::Surface& surface = scene.surfaces[f];
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+    for (const Eigen::Vector2d& p : surface.polygon_uv()) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector2d cells = ((hi - lo) / surface.spacing_m()).array().floor() + 1.0;
+    total += cells.prod() * per_position(scene.SurfaceBounds(f));
   }
   if (!(total < static_cast<double>(std::numeric_limits<size_t>::max() / 2)))
     return std::numeric_limits<size_t>::max();
@@ -111,7 +154,28 @@ size_t CountCandidates(const geometry::Scene& scene,
 }
 
 geometry::Pose CandidatePose(const geometry::Scene& scene, const Candidate& c) {
+  if (c.surface >= 0) return scene.surfaces[c.surface].WorldTCamera(c.surface_state);
   return scene.rails[c.rail].WorldTCamera(c.state);
+}
+
+layout::PlacedCamera CandidateCamera(const geometry::Scene& scene, const Candidate& c,
+                                     std::string id) {
+  if (c.surface >= 0)
+    return layout::MakeSurfaceCamera(std::move(id), scene.surfaces[c.surface],
+                                     c.surface_state);
+  return MakeRailCamera(std::move(id), scene.rails[c.rail], c.state);
+}
+
+Layout LayoutFromCandidates(const geometry::Scene& scene,
+                            const std::vector<Candidate>& candidates,
+                            const std::vector<int>& chosen) {
+  Layout layout;
+  layout.scene = scene.source_path.empty() ? scene.name : scene.source_path;
+  layout.cameras.reserve(chosen.size());
+  for (size_t i = 0; i < chosen.size(); ++i)
+    layout.cameras.push_back(
+        CandidateCamera(scene, candidates[chosen[i]], "cam" + std::to_string(i + 1)));
+  return layout;
 }
 
 std::vector<geometry::Pose> CandidatePoses(const geometry::Scene& scene,

@@ -30,17 +30,27 @@ int RailStateSpace::RailOf(double s) const {
   return std::clamp(r, 0, num_rails() - 1);
 }
 
-geometry::Pose RailStateSpace::WorldTCamera(const CameraState& state) const {
+geometry::RailState RailStateSpace::OnRail(const CameraState& state, int* rail) const {
   const int r = RailOf(state.s);
-  return scene_->rails[r].WorldTCamera(
-      geometry::RailState{state.s - offsets_[r], state.pitch, state.yaw});
+  // The full box is the hull of every rail's bounds: a state inside it but
+  // outside its own rail's bounds is projected onto them.
+  const geometry::StateBounds& b = scene_->RailBounds(r);
+  if (rail) *rail = r;
+  return geometry::RailState{state.s - offsets_[r],
+                             std::clamp(state.pitch, b.pitch_min, b.pitch_max),
+                             std::clamp(state.yaw, b.yaw_offset_min, b.yaw_offset_max)};
+}
+
+geometry::Pose RailStateSpace::WorldTCamera(const CameraState& state) const {
+  int r = 0;
+  const geometry::RailState rs = OnRail(state, &r);
+  return scene_->rails[r].WorldTCamera(rs);
 }
 
 RailCameraState RailStateSpace::ToRailState(const CameraState& state) const {
-  const int r = RailOf(state.s);
-  return RailCameraState{
-      scene_->rails[r].id(),
-      geometry::RailState{state.s - offsets_[r], state.pitch, state.yaw}};
+  int r = 0;
+  const geometry::RailState rs = OnRail(state, &r);
+  return RailCameraState{scene_->rails[r].id(), rs};
 }
 
 CameraState RailStateSpace::FromRailState(const RailCameraState& state) const {
@@ -61,14 +71,20 @@ CameraState RailStateSpace::FromRailState(const RailCameraState& state) const {
 }
 
 StateBox RailStateSpace::FullBox() const {
-  const auto& b = scene_->bounds;
-  return StateBox{{0.0, b.pitch_min, b.yaw_offset_min},
-                  {total_length(), b.pitch_max, b.yaw_offset_max}};
+  StateBox box{{0.0, INFINITY, INFINITY}, {total_length(), -INFINITY, -INFINITY}};
+  for (int r = 0; r < num_rails(); ++r) {
+    const auto& b = scene_->RailBounds(r);
+    box.lo[1] = std::min(box.lo[1], b.pitch_min);
+    box.lo[2] = std::min(box.lo[2], b.yaw_offset_min);
+    box.hi[1] = std::max(box.hi[1], b.pitch_max);
+    box.hi[2] = std::max(box.hi[2], b.yaw_offset_max);
+  }
+  return box;
 }
 
 StateBox RailStateSpace::ReadjustBox(const CameraState& state) const {
-  const auto& b = scene_->bounds;
   const int r = RailOf(state.s);
+  const auto& b = scene_->RailBounds(r);
   StateBox box;
   box.lo = {std::max(offsets_[r], state.s - b.readjust_s_m),
             std::max(b.pitch_min, state.pitch - b.readjust_pitch),

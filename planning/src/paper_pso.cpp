@@ -349,6 +349,11 @@ PlanSummary PlanPaper(const geometry::Scene& scene,
                       const StopToken& stop, const ProgressSink& progress) {
   if (std::string e = options.validate(); !e.empty())
     throw std::invalid_argument("PlanPaper: " + e);
+  // Its state space is the rails' (objectives.hpp); surface cameras have two
+  // position coordinates.
+  if (!scene.surfaces.empty())
+    throw std::invalid_argument(
+        "PlanPaper: surfaces: not supported by --method paper, use setcover");
   const auto start = Clock::now();
   const RailStateSpace space(scene);
   const CoverageObjective objective(engine, scene.requirements.k);

@@ -210,13 +210,14 @@ std::vector<StateCell> MakeStateCells(const geometry::Scene& scene,
     throw std::invalid_argument("state cells: " + e);
   if (scene.rails.empty())
     throw std::invalid_argument("state cells: the scene has no rails");
-  const auto& b = scene.bounds;
-  const auto pitch =
-      Intervals(b.pitch_min, b.pitch_max, options.pitch_step_rad, options.single_pitch);
-  const auto yaw =
-      Intervals(b.yaw_offset_min, b.yaw_offset_max, options.yaw_step_rad, false);
   std::vector<StateCell> cells;
   for (size_t r = 0; r < scene.rails.size(); ++r) {
+    // Each rail's own bounds: the cells cover exactly its feasible states.
+    const auto& b = scene.RailBounds(r);
+    const auto pitch =
+        Intervals(b.pitch_min, b.pitch_max, options.pitch_step_rad, options.single_pitch);
+    const auto yaw =
+        Intervals(b.yaw_offset_min, b.yaw_offset_max, options.yaw_step_rad, false);
     for (const SInterval& iv : SIntervals(scene.rails[r], options.s_step_m)) {
       for (const auto& [p_lo, p_hi] : pitch) {
         for (const auto& [y_lo, y_hi] : yaw) {

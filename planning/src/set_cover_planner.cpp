@@ -244,10 +244,8 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   // (point mode: scales with what cameras see, not with the room).
   auto checkpoint_cover = [&](const auto& chosen) {
     if (!checkpoint) return;
-    std::vector<RailCameraState> cover_states;
-    for (auto j : chosen)
-      cover_states.push_back({scene.rails[candidates[j].rail].id(), candidates[j].state});
-    Layout partial = LayoutFromRailStates(scene, cover_states);
+    Layout partial = LayoutFromCandidates(scene, candidates,
+                                          std::vector<int>(chosen.begin(), chosen.end()));
     partial.metadata.method = "setcover";
     partial.metadata.seed = options.seed;
     partial.metadata.notes = "checkpoint: grid selection in progress";
@@ -268,10 +266,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   summary.uncoverable = sel.uncoverable;
   summary.memory_estimate_bytes = fixed_bytes + sel.peak_bytes;
   for (std::string& note : sel.notes) summary.notes.push_back(std::move(note));
-  std::vector<RailCameraState> states;
-  for (int j : sel.chosen)
-    states.push_back({scene.rails[candidates[j].rail].id(), candidates[j].state});
-  Layout layout = LayoutFromRailStates(scene, states);
+  Layout layout = LayoutFromCandidates(scene, candidates, sel.chosen);
   summary.cameras = static_cast<int>(sel.chosen.size());
   summary.lower_bound = sel.lower_bound;
   best_cameras = summary.cameras;
@@ -279,8 +274,13 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   best_uncovered = 0;
   bool stopped = sel.stopped;
 
-  // 3. Continuous lower bound.
-  if (options.continuous_bound && !stop.stop_requested()) {
+  // 3. Continuous lower bound. Its state cells cover the rails only, so with
+  // mounting surfaces it would not bound the problem: skipped, and said so.
+  if (options.continuous_bound && !scene.surfaces.empty())
+    summary.notes.push_back(
+        "continuous bound skipped: it covers rail states only and the scene has "
+        "mounting surfaces (the grid's ILP bound still holds for the grid)");
+  if (options.continuous_bound && scene.surfaces.empty() && !stop.stop_requested()) {
     ContinuousBoundOptions bo;
     bo.cells = options.cells;
     if (bo.cells.s_step_m <= 0.0) bo.cells.s_step_m = options.grid.s_step_m;

@@ -23,6 +23,7 @@ std::string Pad(std::string s, size_t width) {
 }
 
 std::string RailOf(const layout::PlacedCamera& c) {
+  if (c.surface) return c.surface->surface_id;
   return c.rail ? c.rail->rail_id : "-";
 }
 
@@ -97,6 +98,7 @@ Evaluation EvaluateLayout(const geometry::Scene& scene, const layout::Layout& la
   const std::vector<coverage::Bitset> sets = engine.VisibleMany(layout.Poses());
   out.report = coverage::Summarize(sets, out.roi.size(), k);
   if (options.volume) out.volume = EvaluateVolume(scene, layout, engine_options, k, sets);
+  out.out_of_bounds = layout::OutOfBounds(layout, scene);
   return out;
 }
 
@@ -155,7 +157,7 @@ std::string FormatReportText(const Evaluation& e, const layout::Layout& layout,
   // chained operator+ of strings.
   out.append("\n")
       .append(Pad("camera", id_width + 2))
-      .append(Pad("rail", rail_width + 2));
+      .append(Pad("mount", rail_width + 2));
   out.append("visible   share\n");
   if (layout.cameras.empty()) out.append("(no cameras)\n");
   for (size_t i = 0; i < layout.cameras.size() && i < r.per_camera_visible.size(); ++i) {
@@ -193,6 +195,8 @@ std::string FormatReportText(const Evaluation& e, const layout::Layout& layout,
                     c.uncertain, c.uncovered, c.uncertain + c.uncovered == 1 ? "" : "s");
     out += line;
   }
+  for (const std::string& problem : e.out_of_bounds)
+    out.append("warning: out of bounds: ").append(problem).append("\n");
   return out;
 }
 
@@ -212,6 +216,7 @@ std::string FormatReportJson(const Evaluation& e, const layout::Layout& layout,
   doc["k_covered"] = r.k_covered;
   doc["all_k_covered"] = e.all_k_covered();
   doc["n_histogram"] = Histogram(r.n);
+  doc["out_of_bounds"] = e.out_of_bounds;
   if (e.volume) {
     const VolumeEvaluation& v = *e.volume;
     doc["volume"] = {{"step_m", e.roi.step_m},
@@ -232,6 +237,7 @@ std::string FormatReportJson(const Evaluation& e, const layout::Layout& layout,
     c["rail"] = layout.cameras[i].rail
                     ? nlohmann::ordered_json(layout.cameras[i].rail->rail_id)
                     : nlohmann::ordered_json(nullptr);
+    if (layout.cameras[i].surface) c["surface"] = layout.cameras[i].surface->surface_id;
     c["visible"] = r.per_camera_visible[i];
     c["share"] = r.per_camera_share[i];
     cameras.push_back(std::move(c));

@@ -39,6 +39,8 @@ Eigen::AlignedBox2d PlanExtent(const geometry::Scene& scene) {
   Eigen::AlignedBox2d box;
   for (const auto& rail : scene.rails)
     for (const auto& v : rail.vertices()) box.extend(Eigen::Vector2d(v.head<2>()));
+  for (const auto& surface : scene.surfaces)
+    for (const auto& v : surface.CornersWorld()) box.extend(Eigen::Vector2d(v.head<2>()));
   for (const auto& b : scene.room.boxes) {
     const double c = std::cos(b.yaw), s = std::sin(b.yaw);
     for (int sx : {-1, 1})
@@ -133,6 +135,16 @@ MountingInstructions ComputeMounting(const geometry::Scene& scene,
       m.yaw_from_normal_rad =
           geometry::WrapAngle(camera.orientation.yaw - m.wall_normal_yaw_rad);
     }
+  } else if (camera.surface) {
+    if (const geometry::Surface* surface =
+            scene.FindSurface(camera.surface->surface_id)) {
+      m.surface_id = surface->id();
+      m.surface_u_m = camera.surface->state.u;
+      m.surface_v_m = camera.surface->state.v;
+      m.wall_normal_yaw_rad = surface->base_yaw();
+      m.yaw_from_normal_rad =
+          geometry::WrapAngle(camera.orientation.yaw - m.wall_normal_yaw_rad);
+    }
   }
 
   const Eigen::Vector3d axis =
@@ -165,10 +177,12 @@ std::string ExportCsv(const geometry::Scene& scene, const layout::Layout& layout
       "x_m,y_m,z_m,yaw_world_deg,yaw_from_normal_deg,wall_normal_yaw_deg,pitch_deg,"
       "roll_deg,floor_target_x_m,floor_target_y_m,floor_target_distance_m,"
       "wall_target_x_m,wall_target_y_m,wall_target_z_m,"
-      "tol_yaw_pitch_deg,tol_roll_deg,tol_position_m\n";
+      "tol_yaw_pitch_deg,tol_roll_deg,tol_position_m,surface_id,surface_u_m,"
+      "surface_v_m\n";
   for (const layout::PlacedCamera& cam : layout.cameras) {
     const MountingInstructions m = ComputeMounting(scene, cam);
     const bool on_rail = !m.rail_id.empty();
+    const bool on_surface = !m.surface_id.empty();
     std::string row = CsvField(m.camera_id) + "," + CsvField(m.rail_id) + ",";
     if (on_rail) {
       row +=
@@ -183,9 +197,9 @@ std::string ExportCsv(const geometry::Scene& scene, const layout::Layout& layout
     row += Fixed(m.height_m, 4) + "," + Fixed(m.position_world.x(), 4) + "," +
            Fixed(m.position_world.y(), 4) + "," + Fixed(m.position_world.z(), 4) + "," +
            Fixed(RadToDeg(m.yaw_world_rad), 3) + ",";
-    row += on_rail ? Fixed(RadToDeg(m.yaw_from_normal_rad), 3) + "," +
-                         Fixed(RadToDeg(m.wall_normal_yaw_rad), 3) + ","
-                   : std::string(",,");
+    row += on_rail || on_surface ? Fixed(RadToDeg(m.yaw_from_normal_rad), 3) + "," +
+                                       Fixed(RadToDeg(m.wall_normal_yaw_rad), 3) + ","
+                                 : std::string(",,");
     row += Fixed(RadToDeg(m.pitch_rad), 3) + "," + Fixed(RadToDeg(m.roll_rad), 3) + ",";
     if (m.floor_target_world) {
       row += Fixed(m.floor_target_world->x(), 4) + "," +
@@ -203,7 +217,10 @@ std::string ExportCsv(const geometry::Scene& scene, const layout::Layout& layout
     }
     row += Fixed(RadToDeg(m.tolerances.angle_rad), 3) + "," +
            Fixed(RadToDeg(m.tolerances.angle_rad + m.tolerances.roll_rad), 3) + "," +
-           Fixed(m.tolerances.translation_m, 4) + "\n";
+           Fixed(m.tolerances.translation_m, 4) + ",";
+    row += on_surface ? CsvField(m.surface_id) + "," + Fixed(m.surface_u_m, 4) + "," +
+                            Fixed(m.surface_v_m, 4) + "\n"
+                      : std::string(",,\n");
     out += row;
   }
   return out;

@@ -54,6 +54,7 @@ constexpr std::array<Rgb, 10> kCameraColours = {{{0.12, 0.47, 0.71},
                                                  {0.74, 0.74, 0.13},
                                                  {0.30, 0.30, 0.30}}};
 constexpr Rgb kRailColour{0.35, 0.22, 0.10};
+constexpr Rgb kSurfaceColour{0.10, 0.30, 0.55};  // mounting surfaces (dash-dot)
 constexpr Rgb kRoiColour{0.05, 0.05, 0.05};
 constexpr Rgb kSolidFill{0.62, 0.62, 0.62};
 constexpr Rgb kInk{0.0, 0.0, 0.0};
@@ -609,6 +610,30 @@ void DrawAxes(cairo_t* cr, Vector2d at, double font) {
 
 // The plan in `area`; returns the scale denominator used. The bottom strip of
 // the area holds the axes and the scale bar.
+// Mounting surfaces: their outline (dash-dot) and id at the first corner; a wall
+// patch seen from above is a line along the wall.
+void DrawSurfaces(cairo_t* cr, const PlanData& d, const View& v, double font,
+                  std::vector<Box2>* taken) {
+  for (const auto& surface : d.scene->surfaces) {
+    std::vector<Vector2d> pts;
+    for (const auto& w : surface.CornersWorld()) pts.push_back(v.P(w));
+    SetColour(cr, kSurfaceColour);
+    cairo_set_line_width(cr, 1.4);
+    SetDash(cr, 6.0, 2.0);
+    Polyline(cr, pts, true);
+    cairo_stroke(cr);
+    NoDash(cr);
+    Font(cr, font);
+    const std::string name =
+        std::string(surface.kind() == geometry::SurfaceKind::kCeiling ? "ceiling "
+                                                                      : "surface ") +
+        surface.id();
+    const Vector2d q = pts.front() + Vector2d(4.0, 6.0);
+    taken->push_back(CentredBox(cr, q, name));
+    BoxedText(cr, q.x(), q.y(), name, kSurfaceColour);
+  }
+}
+
 double DrawPlan(cairo_t* cr, const PlanData& d, Rect area, const PlanStyle& style) {
   constexpr double kStripMm = 12.0;
   const Rect map{area.x, area.y, area.w, area.h - kStripMm * kPtPerMm};
@@ -621,6 +646,7 @@ double DrawPlan(cairo_t* cr, const PlanData& d, Rect area, const PlanStyle& styl
   DrawRoom(cr, d, v);
   DrawRoi(cr, d, v);
   std::vector<Box2> taken = DrawRails(cr, d, v, style.font);
+  DrawSurfaces(cr, d, v, style.font, &taken);
   {
     // Footprints matter where they cover the ROI: clip them to its shapes (an
     // L-shaped room's bounding box would show them through walls), or to the
@@ -779,6 +805,8 @@ void DrawLegend(cairo_t* cr, const PlanData& d, Rect r, double denominator) {
     Text(cr, r.x + 11.0 * kPtPerMm, y, what);
   };
   row_line(kRailColour, 2.2, 0, 0, "mounting rail, marks every 0.5/1 m from V0");
+  if (!d.scene->surfaces.empty())
+    row_line(kSurfaceColour, 1.4, 6.0, 2.0, "mounting surface (ceiling, wall patch)");
   row_line(kRoiColour, 1.1, 5.0, 2.5, "region of interest (ROI) boundary");
   if (!d.scene->roi.exclusions.empty())
     row_line(kRoiColour, 0.6, 1.5, 1.5, "excluded from the ROI");
@@ -859,12 +887,15 @@ void DrawLegend(cairo_t* cr, const PlanData& d, Rect r, double denominator) {
     cairo_fill(cr);
     SetColour(cr, kInk);
     const bool on_rail = !m.rail_id.empty();
+    const bool on_surface = !m.surface_id.empty();
     const std::string cells[] = {
         m.camera_id,
-        on_rail ? m.rail_id : std::string("free"),
-        on_rail ? Fmt("%.3f", m.s_m) : std::string("-"),
+        on_rail ? m.rail_id : (on_surface ? m.surface_id : std::string("free")),
+        on_rail      ? Fmt("%.3f", m.s_m)
+        : on_surface ? Fmt2("%.2f,%.2f", m.surface_u_m, m.surface_v_m)
+                     : std::string("-"),
         Fmt("%.3f", m.height_m),
-        on_rail ? Deg(m.yaw_from_normal_rad) : Deg(m.yaw_world_rad),
+        on_rail || on_surface ? Deg(m.yaw_from_normal_rad) : Deg(m.yaw_world_rad),
         Deg(m.pitch_rad)};
     for (int c = 0; c < 6; ++c) {
       std::string s = cells[c];
@@ -885,6 +916,11 @@ void DrawLegend(cairo_t* cr, const PlanData& d, Rect r, double denominator) {
   Text(cr, r.x, y, "* yaw from the wall normal, + = counter-clockwise");
   y += 7.5;
   Text(cr, r.x, y, "s: distance along the rail from its start V0");
+  if (!d.scene->surfaces.empty()) {
+    y += 7.5;
+    Text(cr, r.x, y,
+         "on a surface: (u, v) surface coordinates, m; yaw from its reference");
+  }
   (void)denominator;
 }
 
@@ -1198,6 +1234,15 @@ std::vector<std::string> MountingLines(const PlanData& d, size_t i) {
         (m.from_nearest_vertex_m < 5e-4
              ? std::string("at the corner.")
              : Fmt("%.3f m", m.from_nearest_vertex_m) + " from it" + towards + "."));
+  } else if (!m.surface_id.empty()) {
+    const geometry::Surface* surface = d.scene->FindSurface(m.surface_id);
+    const bool ceiling = surface && surface->kind() == geometry::SurfaceKind::kCeiling;
+    lines.push_back(
+        std::string(ceiling ? "Ceiling" : "Surface") + " \"" + m.surface_id + "\": " +
+        Fmt2("surface coordinates u %.3f m, v %.3f m", m.surface_u_m, m.surface_v_m) +
+        (ceiling ? std::string(" (world x and y).")
+                 : std::string(" (u along its first edge from its first corner, v "
+                               "across).")));
   } else {
     lines.push_back("Free-standing camera (no rail).");
   }
@@ -1206,7 +1251,12 @@ std::vector<std::string> MountingLines(const PlanData& d, size_t i) {
       "Position (world): " +
       Fmt2("x %.3f m, y %.3f m, ", m.position_world.x(), m.position_world.y()) +
       Fmt("z %.3f m.", m.position_world.z()));
-  if (!m.rail_id.empty()) {
+  if (!m.surface_id.empty()) {
+    lines.push_back(Fmt("Yaw: %.1f\u00b0 from the surface's reference direction",
+                        RadToDeg(m.yaw_from_normal_rad)) +
+                    Fmt(" (world yaw %.1f\u00b0), counter-clockwise seen from above.",
+                        RadToDeg(m.yaw_world_rad)));
+  } else if (!m.rail_id.empty()) {
     const double y = RadToDeg(m.yaw_from_normal_rad);
     lines.push_back(
         "Yaw: " +

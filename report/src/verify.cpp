@@ -54,6 +54,14 @@ MountFrame FrameFor(const geometry::Scene& scene, const layout::PlacedCamera& pl
         static_cast<int>(rail->vertices().size()) - (rail->closed() ? 1 : 0);
     f.edge_end = (e + 1) % std::max(vertices, 1);
     if (!rail->closed()) f.edge_end = e + 1;
+  } else if (const geometry::Surface* surface =
+                 planned.surface ? scene.FindSurface(planned.surface->surface_id)
+                                 : nullptr) {
+    // Along the surface's u axis; "inward" is its v axis on a ceiling, the
+    // normal (away from the wall) on a patch.
+    f.along = surface->u_axis();
+    f.inward = surface->kind() == geometry::SurfaceKind::kCeiling ? surface->v_axis()
+                                                                  : surface->normal();
   } else {
     const double y = planned.orientation.yaw;
     f.along = Eigen::Vector3d(std::cos(y), std::sin(y), 0.0);
@@ -236,6 +244,7 @@ CameraCheck CheckCamera(const geometry::Scene& scene, const layout::PlacedCamera
     c.planned_position = planned->position;
     c.planned = planned->orientation;
     if (planned->rail) c.rail_id = planned->rail->rail_id;
+    if (planned->surface) c.surface_id = planned->surface->surface_id;
   }
   if (built) {
     c.built_position = built->position;
@@ -279,6 +288,7 @@ VerifyReport Verify(const geometry::Scene& scene, const layout::Layout& layout,
   VerifyReport report;
   report.tolerances = options.tolerances.value_or(scene.camera.tolerances);
   report.k = std::max(1, scene.requirements.k);
+  report.out_of_bounds = layout::OutOfBounds(layout, scene);
 
   std::vector<geometry::Pose> poses;
   std::vector<size_t> pose_camera;  // index into report.cameras
@@ -429,6 +439,8 @@ std::string FormatVerifyReport(const VerifyReport& r) {
            std::to_string(r.reduced.uncovered) +
            " points: less margin for later drift than planned)\n";
   }
+  for (const std::string& problem : r.out_of_bounds)
+    out += "warning: planned camera out of bounds: " + problem + "\n";
   out += "\nResult: ";
   out +=
       r.all_pass() ? "all cameras PASS" : std::to_string(adjust) + " camera(s) need work";
@@ -442,6 +454,7 @@ std::string VerifyReportToJson(const VerifyReport& r) {
   for (const CameraCheck& c : r.cameras) {
     nlohmann::ordered_json j = {{"id", c.id}, {"verdict", ToString(c.verdict)}};
     if (!c.rail_id.empty()) j["rail_id"] = c.rail_id;
+    if (!c.surface_id.empty()) j["surface_id"] = c.surface_id;
     if (c.verdict != CameraVerdict::kUnplanned) {
       j["planned"] = {{"position", Vec(c.planned_position)},
                       {"orientation", Ypr(c.planned)}};
@@ -483,6 +496,7 @@ std::string VerifyReportToJson(const VerifyReport& r) {
       {"cameras", cameras},
       {"coverage",
        {{"full_fov", CoverageJson(r.full)}, {"reduced_fov", CoverageJson(r.reduced)}}},
+      {"out_of_bounds", r.out_of_bounds},
       {"all_pass", r.all_pass()},
       {"coverage_complete", r.coverage_complete()},
       {"exit_code", r.exit_code()}};

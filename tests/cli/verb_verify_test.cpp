@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -140,6 +141,109 @@ TEST_F(Verify, MalformedAsBuiltExitsTwoWithFileAndLine) {
   r = RunVantage({"verify", scene_path_, layout_path_, dir_ / "missing.yaml"}, dir_);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("cannot open the as-built file"));
+}
+
+// The acceptance scene of the ceiling example (a ceiling surface and a wall rail
+// with its own tighter bounds): plan, every export, and verify of an as-built
+// generated from the plan, end to end through the binary.
+TEST(CeilingExample, PlansExportsAndVerifies) {
+  const TempDir dir("vantage_cli_ceiling");
+  const std::string scene_path =
+      std::string(VANTAGE_SOURCE_DIR) + "/examples/ceiling/scene.yaml";
+  const geometry::Scene scene = geometry::LoadScene(scene_path);
+  const std::string plan = dir / "plan.json";
+  CliResult r = RunVantage({"plan", scene_path, "-o", plan, "--no-progress"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("uncovered     0"));
+  const layout::Layout layout = layout::LoadLayout(plan, &scene);
+  int on_ceiling = 0;
+  for (const layout::PlacedCamera& c : layout.cameras) {
+    if (c.surface) {
+      ++on_ceiling;
+      EXPECT_EQ(c.surface->surface_id, "ceiling");
+    }
+  }
+  EXPECT_GT(on_ceiling, 0);
+  // Every camera inside its own mount's bounds (the rail's are tighter than the
+  // global ones).
+  EXPECT_TRUE(layout::OutOfBounds(layout, scene).empty());
+  for (const layout::PlacedCamera& c : layout.cameras) {
+    if (c.rail) {
+      EXPECT_LE(c.rail->state.pitch, DegToRad(35.0) + 1e-9) << c.id;
+    }
+  }
+
+  // Exports: the CSV states the surface and the camera's surface coordinates.
+  r = RunVantage({"export", scene_path, plan, "--format", "csv"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("surface_id,surface_u_m,surface_v_m\n"));
+  for (const layout::PlacedCamera& c : layout.cameras)
+    if (c.surface) {
+      char cells[64];
+      std::snprintf(cells, sizeof cells, ",ceiling,%.4f,%.4f\n", c.surface->state.u,
+                    c.surface->state.v);
+      EXPECT_THAT(r.out, HasSubstr(cells));
+    }
+  for (const char* format : {"svg", "pdf", "json"}) {
+    const std::string out = dir / (std::string("plan.") + format);
+    r = RunVantage({"export", scene_path, plan, "-o", out}, dir);
+    ASSERT_EQ(r.exit_code, 0) << format << ": " << r.err;
+    const std::string bytes = ReadFile(out);
+    EXPECT_GT(bytes.size(), 1000u) << format;
+    if (std::string(format) == "pdf") {
+      EXPECT_THAT(bytes, StartsWith("%PDF"));
+    } else if (std::string(format) == "svg") {
+      EXPECT_THAT(bytes, HasSubstr("<svg"));
+    }
+  }
+  EXPECT_EQ(layout::LoadLayout(dir / "plan.json", &scene).cameras.size(),
+            layout.cameras.size());
+
+  // check, and verify against an as-built that measured the plan exactly.
+  r = RunVantage({"check", scene_path, plan}, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("ceiling"));
+  layout::AsBuilt as_built;
+  for (const layout::PlacedCamera& c : layout.cameras) {
+    layout::AsBuiltCamera b;
+    b.id = c.id;
+    b.position = c.position;
+    b.world_R_camera = geometry::RotationFromYpr(c.orientation);
+    as_built.cameras.push_back(b);
+  }
+  const std::string built = dir / "asbuilt.yaml";
+  WriteFile(built, layout::AsBuiltToYaml(as_built));
+  r = RunVantage({"verify", scene_path, plan, built, "--json"}, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  ASSERT_TRUE(nlohmann::json::accept(r.out)) << r.out;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["all_pass"]);
+  EXPECT_TRUE(doc["out_of_bounds"].empty());
+  int surface_ids = 0;
+  for (const auto& c : doc["cameras"]) surface_ids += c.contains("surface_id");
+  EXPECT_EQ(surface_ids, on_ceiling);
+
+  // --method paper refuses surfaces, saying what to use.
+  r = RunVantage({"plan", scene_path, "-o", dir / "paper.json", "--method", "paper"},
+                 dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err,
+              HasSubstr("surfaces: not supported by --method paper, use setcover"));
+}
+
+// A planned camera outside its rail's bounds is reported by check and verify
+// (as a warning: the exit code follows coverage and tolerances).
+TEST_F(Verify, OutOfBoundsCamerasAreReported) {
+  const std::string tight = dir_ / "tight.yaml";
+  WriteFile(tight, Replace(InstallerSceneText(), "    inward: left\n",
+                           "    inward: left\n    bounds: {pitch_deg: [10, 30]}\n"));
+  CliResult r = RunVantage({"check", tight, layout_path_}, dir_);
+  EXPECT_THAT(r.out, HasSubstr("warning: out of bounds: cam1: pitch 38.5 deg outside "
+                               "rail \"wall\"'s [10, 30] deg"));
+  r = RunVantage({"verify", tight, layout_path_, AsBuiltFile(0.0, 0.0)}, dir_);
+  EXPECT_THAT(r.out,
+              HasSubstr("warning: planned camera out of bounds: cam1: pitch 38.5"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
 }
 
 }  // namespace

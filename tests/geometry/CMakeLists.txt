@@ -7,5 +7,6 @@ vantage_test(geometry_tests
     rail_test.cpp
     room_test.cpp
     scene_io_test.cpp
+    surface_test.cpp
     yaml_reader_test.cpp
   LIBS vantage::geometry)

@@ -706,6 +706,147 @@ TEST(LoadScene, MissingFileAndRelativePaths) {
   }
 }
 
+// --- Per-rail bounds and mounting surfaces ---------------------------------
+
+// kBase with a global bounds block, rail bounds and a ceiling and a wall patch.
+std::string MountScene() {
+  std::string text = Replace(kBase, "    inward: left\n", R"(    inward: left
+    bounds: {pitch_deg: [20, 25]}
+)");
+  text += R"(bounds:
+  pitch_deg: [5, 40]
+  yaw_offset_deg: [-50, 50]
+surfaces:
+  - id: ceiling
+    ceiling: {xy: [[0, 0], [4, 0], [4, 3], [0, 3]], z: 2.9}
+    spacing_m: 0.5
+    yaw_ref_deg: 90
+  - id: patch
+    corners: [[0, 1, 1], [0, 3, 1], [0, 3, 2.5], [0, 1, 2.5]]
+    bounds:
+      yaw_offset_deg: [-10, 10]
+)";
+  return text;
+}
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(ParseScene, RailBoundsFallBackToTheGlobalOnes) {
+  const Scene s = ParseScene(MountScene(), "t.yaml");
+  ASSERT_EQ(s.rail_bounds.size(), 1u);
+  EXPECT_NEAR(s.RailBounds(0).pitch_min, 20 * kDeg, 1e-15);
+  EXPECT_NEAR(s.RailBounds(0).pitch_max, 25 * kDeg, 1e-15);
+  // Not given on the rail: the global yaw range.
+  EXPECT_NEAR(s.RailBounds(0).yaw_offset_min, -50 * kDeg, 1e-15);
+  EXPECT_NEAR(s.RailBounds(0).yaw_offset_max, 50 * kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(s.RailBounds(0).readjust_s_m, s.bounds.readjust_s_m);
+  // A rail without a block has exactly the global bounds.
+  const Scene plain = ParseScene(kBase, "t.yaml");
+  ASSERT_EQ(plain.rail_bounds.size(), 1u);
+  EXPECT_DOUBLE_EQ(plain.RailBounds(0).pitch_max, plain.bounds.pitch_max);
+  EXPECT_TRUE(plain.surfaces.empty());
+}
+
+TEST(ParseScene, SurfacesWithTheirDefaults) {
+  const Scene s = ParseScene(MountScene(), "t.yaml");
+  ASSERT_EQ(s.surfaces.size(), 2u);
+  const Surface& c = s.surfaces[0];
+  EXPECT_EQ(c.id(), "ceiling");
+  EXPECT_EQ(c.kind(), SurfaceKind::kCeiling);
+  EXPECT_DOUBLE_EQ(c.spacing_m(), 0.5);
+  EXPECT_NEAR(c.base_yaw(), 90 * kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(c.origin().z(), 2.9);
+  // A ceiling looks down by default: pitch 60-90, any yaw.
+  EXPECT_NEAR(s.SurfaceBounds(0).pitch_min, 60 * kDeg, 1e-15);
+  EXPECT_NEAR(s.SurfaceBounds(0).pitch_max, 90 * kDeg, 1e-15);
+  EXPECT_NEAR(s.SurfaceBounds(0).yaw_offset_min, -180 * kDeg, 1e-15);
+  const Surface& w = s.surfaces[1];
+  EXPECT_EQ(w.kind(), SurfaceKind::kPatch);
+  EXPECT_DOUBLE_EQ(w.spacing_m(), 0.5);  // the default
+  EXPECT_TRUE(w.normal().isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  // A patch takes the global bounds, here with its own yaw range.
+  EXPECT_NEAR(s.SurfaceBounds(1).pitch_min, 5 * kDeg, 1e-15);
+  EXPECT_NEAR(s.SurfaceBounds(1).yaw_offset_max, 10 * kDeg, 1e-15);
+  EXPECT_EQ(s.FindSurface("patch"), &s.surfaces[1]);
+  EXPECT_EQ(s.SurfaceIndex("none"), -1);
+}
+
+// Replaces `from` in MountScene() and expects the error on the line of
+// `line_marker` (default: where `to` starts).
+void ExpectMountError(const std::string& from, const std::string& to,
+                      const std::string& field, const std::string& part,
+                      const std::string& line_marker = "") {
+  const std::string text = Replace(MountScene(), from, to);
+  ExpectError(text, field, LineOf(text, line_marker.empty() ? to : line_marker), part);
+}
+
+TEST(ParseSceneErrors, RailBounds) {
+  ExpectMountError("bounds: {pitch_deg: [20, 25]}", "bounds: {pitch_deg: [25, 20]}",
+                   "rails[0].bounds.pitch_deg", "the range is empty");
+  ExpectMountError("bounds: {pitch_deg: [20, 25]}", "bounds: {pitch_deg: [20, 95]}",
+                   "rails[0].bounds.pitch_deg", "must lie within [-90, 90]");
+  ExpectMountError("bounds: {pitch_deg: [20, 25]}", "bounds: {pitch: [20, 25]}",
+                   "rails[0].bounds.pitch", "unknown key");
+  ExpectMountError("bounds: {pitch_deg: [20, 25]}", "bounds: [20, 25]", "rails[0].bounds",
+                   "expected a map");
+}
+
+TEST(ParseSceneErrors, Surfaces) {
+  // A wall patch whose fourth corner is off the plane of the others.
+  ExpectMountError("[0, 1, 2.5]]", "[0.2, 1, 2.5]]", "surfaces[1].corners",
+                   "not in one plane", "corners:");
+  // Degenerate: collinear corners, too few corners, crossing edges.
+  ExpectMountError("corners: [[0, 1, 1], [0, 3, 1], [0, 3, 2.5], [0, 1, 2.5]]",
+                   "corners: [[0, 3, 1], [0, 2, 1], [0, 1, 1]]", "surfaces[1].corners",
+                   "collinear");
+  ExpectMountError("corners: [[0, 1, 1], [0, 3, 1], [0, 3, 2.5], [0, 1, 2.5]]",
+                   "corners: [[0, 3, 1], [0, 1, 1]]", "surfaces[1].corners",
+                   "at least 3 corners");
+  ExpectMountError("corners: [[0, 1, 1], [0, 3, 1], [0, 3, 2.5], [0, 1, 2.5]]",
+                   "corners: [[0, 0, 1], [0, 4, 1], [0, 1, 3], [0, 3, 3]]",
+                   "surfaces[1].corners", "not simple");
+  // A degenerate ceiling polygon: no area, or edges that cross.
+  ExpectMountError("[[0, 0], [4, 0], [4, 3], [0, 3]], z: 2.9",
+                   "[[0, 0], [4, 0], [8, 0]], z: 2.9", "surfaces[0].ceiling.xy", "",
+                   "ceiling:");
+  ExpectMountError("[[0, 0], [4, 0], [4, 3], [0, 3]], z: 2.9",
+                   "[[0, 0], [4, 3], [4, 0], [0, 3]], z: 2.9", "surfaces[0].ceiling.xy",
+                   "not simple", "ceiling:");
+  // Spacing: zero, negative, too fine for the memory budget.
+  ExpectMountError("spacing_m: 0.5", "spacing_m: 0", "surfaces[0].spacing_m",
+                   "must be > 0");
+  ExpectMountError("spacing_m: 0.5", "spacing_m: -1", "surfaces[0].spacing_m",
+                   "must be > 0");
+  ExpectMountError("spacing_m: 0.5", "spacing_m: 0.0000001", "surfaces[0].spacing_m",
+                   "over the limit");
+  // Bounds.
+  ExpectMountError("      yaw_offset_deg: [-10, 10]", "      yaw_offset_deg: [10, -10]",
+                   "surfaces[1].bounds.yaw_offset_deg", "the range is empty");
+  ExpectMountError("      yaw_offset_deg: [-10, 10]", "      yaw_offset_deg: [-10, 200]",
+                   "surfaces[1].bounds.yaw_offset_deg", "must lie within [-180, 180]");
+  // Shape keys.
+  ExpectMountError("    ceiling: {xy: [[0, 0], [4, 0], [4, 3], [0, 3]], z: 2.9}\n", "",
+                   "surfaces[0]", "needs `ceiling: {xy, z}` or `corners",
+                   "- id: ceiling");
+  ExpectMountError("    spacing_m: 0.5\n",
+                   "    spacing_m: 0.5\n    corners: [[0, 0, 1], [1, 0, 1], [1, 0, 2]]\n",
+                   "surfaces[0]", "not both", "- id: ceiling");
+  ExpectMountError("z: 2.9}", "z: 2.9, height: 3}", "surfaces[0].ceiling.height",
+                   "unknown key", "ceiling:");
+  ExpectMountError("xy: [[0, 0], [4, 0], [4, 3], [0, 3]], z: 2.9}",
+                   "xy: [[0, 0], [4, 0], [4, 3], [0, 3]]}", "surfaces[0].ceiling.z",
+                   "required key is missing", "ceiling:");
+  ExpectMountError("    yaw_ref_deg: 90", "    yaw_ref: 90", "surfaces[0].yaw_ref",
+                   "unknown key");
+  // Ids: duplicate, or shared with a rail.
+  ExpectMountError("  - id: patch", "  - id: ceiling", "surfaces[1]",
+                   "duplicate surface id", "  - id: ceiling\n    corners");
+  ExpectMountError("  - id: patch", "  - id: r1", "surfaces[1]", "also a rail id",
+                   "  - id: r1\n    corners");
+  const std::string not_a_list = std::string(kBase) + "surfaces: {id: x}\n";
+  ExpectError(not_a_list, "surfaces", LineOf(not_a_list, "surfaces:"), "expected a list");
+}
+
 }  // namespace
 // --- Resource limits (docs/resources.md) ---------------------------------------
 

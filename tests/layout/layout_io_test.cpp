@@ -489,5 +489,98 @@ TEST(LayoutIo, ValidateAgainstSceneWithoutLines) {
   EXPECT_THROW(ValidateAgainstScene(layout, scene), InputError);
 }
 
+// RailScene plus a ceiling over the L at 3 m (world x, y are the surface
+// coordinates).
+geometry::Scene SurfaceScene() {
+  geometry::Scene scene = RailScene();
+  scene.surfaces.push_back(geometry::Surface::Ceiling(
+      "ceiling", {{0, 0}, {4, 0}, {4, 3}, {0, 3}}, 3.0, 0.0, 0.5));
+  return scene;
+}
+
+TEST(LayoutIo, SurfaceCamerasRoundTripAndCheckAgainstTheScene) {
+  const geometry::Scene scene = SurfaceScene();
+  Layout layout = SampleLayout();
+  layout.cameras.push_back(MakeSurfaceCamera(
+      "top", scene.surfaces[0], {1.5, 2.25, DegToRad(80.0), DegToRad(-30.0)}));
+  const std::string text = ToJson(layout);
+  EXPECT_THAT(text, HasSubstr("\"surface\": {"));
+  const Layout back = FromJson(text, "s.json", &scene);
+  ASSERT_EQ(back.cameras.size(), 4u);
+  const PlacedCamera& top = back.cameras[3];
+  ASSERT_TRUE(top.surface);
+  EXPECT_FALSE(top.rail);
+  EXPECT_EQ(top.surface->surface_id, "ceiling");
+  EXPECT_DOUBLE_EQ(top.surface->state.u, 1.5);
+  EXPECT_DOUBLE_EQ(top.surface->state.v, 2.25);
+  EXPECT_NEAR(top.surface->state.pitch, DegToRad(80.0), 1e-10);
+  EXPECT_NEAR(top.surface->state.yaw_offset, DegToRad(-30.0), 1e-10);
+  EXPECT_TRUE(top.position.isApprox(Eigen::Vector3d(1.5, 2.25, 3.0)));
+  // Old files (no surface key anywhere) read as before.
+  EXPECT_FALSE(FromJson(ToJson(SampleLayout()), "old.json", &scene).cameras[0].surface);
+}
+
+TEST(LayoutIo, SurfaceChecks) {
+  const geometry::Scene scene = SurfaceScene();
+  Layout layout;
+  layout.cameras.push_back(
+      MakeSurfaceCamera("top", scene.surfaces[0], {1.0, 1.0, DegToRad(90.0), 0.0}));
+  const std::string good = ToJson(layout);
+  // Unknown surface id (named with the ones the scene has).
+  std::string text = good;
+  text.replace(text.find("\"ceiling\""), 9, "\"roof\"");
+  InputError e = ErrorOf(text, &scene);
+  EXPECT_EQ(e.field(), "cameras[0].surface.id");
+  EXPECT_THAT(e.problem(), HasSubstr("scene has: ceiling"));
+  EXPECT_NO_THROW(FromJson(text, "x.json"));  // no scene: not checked
+  // Off the polygon.
+  Layout off = layout;
+  off.cameras[0].surface->state.u = 5.0;
+  off.cameras[0].position.x() = 5.0;
+  e = ErrorOf(ToJson(off), &scene);
+  EXPECT_EQ(e.field(), "cameras[0].surface.u");
+  EXPECT_THAT(e.problem(), HasSubstr("outside the surface"));
+  // Position that does not match the surface state.
+  Layout moved = layout;
+  moved.cameras[0].position.z() = 2.9;
+  e = ErrorOf(ToJson(moved), &scene);
+  EXPECT_EQ(e.field(), "cameras[0].position");
+  EXPECT_THAT(e.problem(), HasSubstr("surface state"));
+  // Rail and surface together, a missing field, an unknown key.
+  text = good;
+  text.replace(text.find("\"surface\""), 9,
+               "\"rail\": {\"id\": \"wall\", \"s\": 1, \"pitch_deg\": 10, "
+               "\"yaw_offset_deg\": 0}, \"surface\"");
+  e = ErrorOf(text, nullptr);
+  EXPECT_EQ(e.field(), "cameras[0].surface");
+  EXPECT_THAT(e.problem(), HasSubstr("not both"));
+  text = good;
+  text.replace(text.find("\"u\""), 3, "\"w\"");
+  e = ErrorOf(text, nullptr);
+  EXPECT_EQ(e.field(), "cameras[0].surface.w");
+}
+
+TEST(LayoutIo, OutOfBoundsNamesTheCameraAndTheMount) {
+  geometry::Scene scene = SurfaceScene();
+  geometry::StateBounds wall = scene.bounds;
+  wall.pitch_max = DegToRad(15.0);
+  scene.rail_bounds = {wall};
+  geometry::StateBounds ceiling = scene.bounds;
+  ceiling.pitch_min = DegToRad(60.0);
+  ceiling.pitch_max = DegToRad(90.0);
+  scene.surface_bounds = {ceiling};
+  Layout layout = SampleLayout();  // rail pitches 20 (out) and 12 (in)
+  layout.cameras.push_back(
+      MakeSurfaceCamera("top", scene.surfaces[0], {1.0, 1.0, DegToRad(50.0), 0.0}));
+  const std::vector<std::string> out = OutOfBounds(layout, scene);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_THAT(out[0], StartsWith("cam1: pitch 20 deg outside rail \"wall\"'s [10, 15]"));
+  EXPECT_THAT(out[1],
+              StartsWith("top: pitch 50 deg outside surface \"ceiling\"'s [60, 90]"));
+  layout.cameras.pop_back();
+  layout.cameras.erase(layout.cameras.begin());
+  EXPECT_TRUE(OutOfBounds(layout, scene).empty());
+}
+
 }  // namespace
 }  // namespace vantage::layout

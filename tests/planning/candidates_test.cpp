@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <set>
+#include <utility>
 
+#include "bounds_check.hpp"
 #include "set_cover_test_scenes.hpp"
 #include "vantage/coverage/engine.hpp"
 #include "vantage/coverage/face.hpp"
@@ -133,6 +137,128 @@ TEST(Candidates, FaceVisibilityIsFaceVisiblePerPose) {
       EXPECT_EQ(sets[i],
                 coverage::FaceVisible(faces, poses[i], fov, DegToRad(30), nullptr, test));
   }
+}
+
+// Property test over random surfaces (ceilings and tilted patches) and bounds:
+// every surface candidate lies on its surface's plane, inside its polygon and
+// inside its bounds, its pose is the surface's, and the positions are the
+// polygon's grid points (spacing apart on both axes).
+TEST(Candidates, SurfaceCandidatesLieOnTheSurfaceInsideItsBounds) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int surface_candidates = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    geometry::Scene scene = testing::CornerScene();
+    const double w = 1.0 + 3.0 * u(rng), h = 1.0 + 2.0 * u(rng);
+    const double spacing = 0.3 + 0.5 * u(rng);
+    if (trial % 2 == 0) {
+      // A triangle-cut ceiling: not every bounding-grid point is inside.
+      scene.surfaces.push_back(
+          geometry::Surface::Ceiling("s", {{0, 0}, {w, 0}, {w, h}, {0.3 * w, h}},
+                                     2.0 + u(rng), DegToRad(30), spacing));
+    } else {
+      // A wall patch tilted back by up to 20 deg, facing +y.
+      const double tilt = DegToRad(20.0 * u(rng));
+      const Eigen::Vector3d up(0, -std::sin(tilt), std::cos(tilt));
+      const Eigen::Vector3d o(0.5, -0.4, 0.8);
+      scene.surfaces.push_back(
+          geometry::Surface::Patch("s",
+                                   {o, o + Eigen::Vector3d(w, 0, 0),
+                                    o + Eigen::Vector3d(w, 0, 0) + h * up, o + h * up},
+                                   0.0, spacing));
+    }
+    geometry::StateBounds b;
+    b.pitch_min = DegToRad(-20.0 + 60.0 * u(rng));
+    b.pitch_max = b.pitch_min + DegToRad(40.0 * u(rng));
+    b.yaw_offset_min = DegToRad(-90.0 * u(rng));
+    b.yaw_offset_max = DegToRad(90.0 * u(rng));
+    scene.surface_bounds = {b};
+    const geometry::Surface& surface = scene.surfaces[0];
+    CandidateGridOptions o;
+    o.s_step_m = 0.5;
+    o.pitch_step_rad = DegToRad(10);
+    o.yaw_step_rad = DegToRad(20);
+    const std::vector<Candidate> all = MakeCandidates(scene, o);
+    EXPECT_LE(all.size(), CountCandidates(scene, o));
+    const std::vector<geometry::Pose> poses = CandidatePoses(scene, all);
+    std::set<std::pair<double, double>> positions;
+    for (size_t i = 0; i < all.size(); ++i) {
+      const Candidate& c = all[i];
+      if (c.surface < 0) continue;
+      ++surface_candidates;
+      ASSERT_EQ(c.surface, 0);
+      const geometry::SurfaceState& st = c.surface_state;
+      EXPECT_TRUE(surface.Contains(st.u, st.v, 1e-9)) << st.u << ", " << st.v;
+      const Eigen::Vector3d p = poses[i].translation();
+      EXPECT_NEAR((p - surface.origin()).dot(surface.normal()), 0.0, 1e-9);
+      testing::ExpectWithinBounds(st.pitch, st.yaw_offset, b, "surface candidate", 1e-12);
+      EXPECT_TRUE(poses[i].isApprox(surface.WorldTCamera(st), 1e-12));
+      // The grid: offsets from the polygon's minimum corner are whole steps.
+      double u0 = INFINITY, v0 = INFINITY;
+      for (const auto& q : surface.polygon_uv()) {
+        u0 = std::min(u0, q.x());
+        v0 = std::min(v0, q.y());
+      }
+      const double iu = (st.u - u0) / spacing, iv = (st.v - v0) / spacing;
+      EXPECT_NEAR(iu, std::round(iu), 1e-9);
+      EXPECT_NEAR(iv, std::round(iv), 1e-9);
+      positions.insert({st.u, st.v});
+    }
+    // Every grid point inside the polygon is a position (brute force over the
+    // bounding grid).
+    size_t expected = 0;
+    double u0 = INFINITY, v0 = INFINITY, u1 = -INFINITY, v1 = -INFINITY;
+    for (const auto& q : surface.polygon_uv()) {
+      u0 = std::min(u0, q.x());
+      v0 = std::min(v0, q.y());
+      u1 = std::max(u1, q.x());
+      v1 = std::max(v1, q.y());
+    }
+    for (int i = 0; u0 + i * spacing <= u1 + 1e-9; ++i)
+      for (int j = 0; v0 + j * spacing <= v1 + 1e-9; ++j)
+        expected += surface.Contains(u0 + i * spacing, v0 + j * spacing, 1e-9);
+    EXPECT_EQ(positions.size(), expected);
+  }
+  EXPECT_GT(surface_candidates, 100);
+}
+
+// Each rail samples its own bounds (the global ones only where it has none).
+TEST(Candidates, PerRailBoundsAreSampled) {
+  const geometry::Scene scene = testing::TwoRailsWithOwnBounds(31, 33, -5, 5);
+  const geometry::StateBounds& tight = scene.rail_bounds[1];
+  CandidateGridOptions o;
+  o.s_step_m = 0.5;
+  int on_second = 0;
+  for (const Candidate& c : MakeCandidates(scene, o)) {
+    on_second += c.rail == 1;
+    testing::ExpectWithinBounds(c.state.pitch, c.state.yaw_offset,
+                                c.rail == 1 ? tight : scene.bounds, "rail candidate",
+                                1e-12);
+  }
+  // 5 s samples x 2 pitches (31, 33) x 3 yaws (-5, 0, 5).
+  EXPECT_EQ(on_second, 5 * 2 * 3);
+}
+
+// A layout of chosen candidates keeps each one's mount record and pose.
+TEST(Candidates, LayoutFromCandidatesRecordsRailsAndSurfaces) {
+  const geometry::Scene scene = testing::WithCeilingAndRailBounds(testing::CornerScene());
+  CandidateGridOptions o;
+  o.s_step_m = 1.0;
+  const std::vector<Candidate> all = MakeCandidates(scene, o);
+  const int last = static_cast<int>(all.size()) - 1;
+  ASSERT_GE(all[last].surface, 0);
+  ASSERT_LT(all[0].surface, 0);
+  const Layout layout = LayoutFromCandidates(scene, all, {0, last});
+  ASSERT_EQ(layout.cameras.size(), 2u);
+  EXPECT_EQ(layout.cameras[1].id, "cam2");
+  ASSERT_TRUE(layout.cameras[0].rail);
+  EXPECT_FALSE(layout.cameras[0].surface);
+  ASSERT_TRUE(layout.cameras[1].surface);
+  EXPECT_FALSE(layout.cameras[1].rail);
+  EXPECT_EQ(layout.cameras[1].surface->surface_id, "ceiling");
+  EXPECT_DOUBLE_EQ(layout.cameras[1].surface->state.u, all[last].surface_state.u);
+  EXPECT_TRUE(layout.cameras[1].world_T_camera().isApprox(CandidatePose(scene, all[last]),
+                                                          1e-12));
 }
 
 }  // namespace

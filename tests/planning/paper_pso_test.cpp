@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bounds_check.hpp"
 #include "pso_test_scenes.hpp"
 #include "vantage/coverage/engine.hpp"
 #include "vantage/coverage/report.hpp"
@@ -318,6 +319,56 @@ TEST(PaperPso, KTwoCoverage) {
   const auto report = coverage::Summarize(sets, engine.roi().size(), 2);
   EXPECT_EQ(report.k_covered, report.points);
   EXPECT_GE(report.min_n, 2);
+}
+
+// Two rails with different bounds (the west one much tighter than the global
+// ones): every camera of the paper's search sits inside its own rail's bounds,
+// and the result still covers.
+TEST(PaperPso, HonoursPerRailBounds) {
+  geometry::Scene scene = testing::TwoRailScene();
+  const geometry::StateBounds west = testing::WithAngles(scene.bounds, 24, 26, -10, 0);
+  scene.rail_bounds = {scene.bounds, west};
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  const PlanSummary r = PlanPaper(scene, engine, SmallOptions(5), StopToken{});
+  ASSERT_GT(r.layout.cameras.size(), 0u);
+  EXPECT_TRUE(OutOfBounds(r.layout, scene).empty());
+  int on_west = 0;  // informative: the search may or may not use the west rail
+  for (const PlacedCamera& c : r.layout.cameras) {
+    ASSERT_TRUE(c.rail);
+    on_west += c.rail->rail_id == "west";
+    testing::ExpectWithinBounds(c.rail->state.pitch, c.rail->state.yaw_offset,
+                                c.rail->rail_id == "west" ? west : scene.bounds, c.id);
+  }
+  if (r.status == PlanSummary::Status::kComplete) {
+    EXPECT_EQ(CheckUncovered(scene, r.layout), 0u);
+  }
+  // The state space projects any state of the hull onto the owning rail's bounds.
+  const RailStateSpace space(scene);
+  const StateBox full = space.FullBox();
+  EXPECT_DOUBLE_EQ(full.lo[1], scene.bounds.pitch_min);
+  const CameraState far_off{space.RailStart(1) + 0.5, full.hi[1], full.lo[2]};
+  const RailCameraState projected = space.ToRailState(far_off);
+  EXPECT_EQ(projected.rail_id, "west");
+  EXPECT_DOUBLE_EQ(projected.state.pitch, west.pitch_max);
+  EXPECT_DOUBLE_EQ(projected.state.yaw_offset, west.yaw_offset_min);
+  (void)on_west;
+}
+
+// Surfaces are outside the paper's state space: refused, saying what to use.
+TEST(PaperPso, RefusesScenesWithSurfaces) {
+  geometry::Scene scene = testing::TinyScene();
+  scene.surfaces.push_back(
+      geometry::Surface::Ceiling("ceiling", {{0, 0}, {2, 0}, {2, 1}}, 2.5, 0.0, 0.5));
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  try {
+    PlanPaper(scene, engine, SmallOptions(1), StopToken{});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("surfaces: not supported by --method paper, "
+                                         "use setcover"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -353,5 +353,30 @@ TEST(RelaxedBound, NeverExceedsAnExhaustiveOptimumOnRandomTinyScenes) {
   EXPECT_GE(nontrivial, 3);  // the bound says something on several scenes
 }
 
+// With per-rail bounds the cells of each rail span exactly its own pitch and
+// yaw range: the continuous bound covers every feasible state and no other.
+TEST(RelaxedBound, CellsFollowPerRailBounds) {
+  const geometry::Scene scene = testing::TwoRailsWithOwnBounds(31, 37, -12, 3);
+  StateCellOptions o;
+  o.s_step_m = 0.5;
+  o.pitch_step_rad = DegToRad(4);
+  o.yaw_step_rad = DegToRad(5);
+  for (int r = 0; r < 2; ++r) {
+    const geometry::StateBounds& b = scene.RailBounds(r);
+    double p_lo = INFINITY, p_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
+    for (const StateCell& c : MakeStateCells(scene, o)) {
+      if (c.rail != r) continue;
+      p_lo = std::min(p_lo, c.pitch_lo);
+      p_hi = std::max(p_hi, c.pitch_hi);
+      y_lo = std::min(y_lo, c.yaw_lo);
+      y_hi = std::max(y_hi, c.yaw_hi);
+    }
+    EXPECT_NEAR(p_lo, b.pitch_min, 1e-12) << r;
+    EXPECT_NEAR(p_hi, b.pitch_max, 1e-12) << r;
+    EXPECT_NEAR(y_lo, b.yaw_offset_min, 1e-12) << r;
+    EXPECT_NEAR(y_hi, b.yaw_offset_max, 1e-12) << r;
+  }
+}
+
 }  // namespace
 }  // namespace vantage::planning

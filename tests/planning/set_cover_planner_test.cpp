@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bounds_check.hpp"
 #include "set_cover_test_scenes.hpp"
 #include "vantage/coverage/engine.hpp"
 #include "vantage/coverage/face.hpp"
@@ -239,6 +240,66 @@ TEST(SetCoverPlanner, ValidatesOptions) {
   EXPECT_STREQ(ToString(PlanSummary::Status::kComplete), "complete");
   EXPECT_STREQ(ToString(PlanSummary::Status::kStopped), "stopped");
   EXPECT_STREQ(ToString(PlanSummary::Status::kIncomplete), "incomplete");
+}
+
+// The tiny scenes with a ceiling surface and tighter rail bounds: the planner's
+// optimum is the exhaustive one over the same candidates (rails and surface),
+// every camera is inside its own mount's bounds, and the continuous bound (rail
+// states only) is skipped.
+TEST(SetCoverPlanner, WithASurfaceMatchesExhaustiveSearch) {
+  int checked = 0, used_surface = 0;
+  for (uint64_t seed = 40; seed < 48; ++seed) {
+    const geometry::Scene scene =
+        testing::WithCeilingAndRailBounds(testing::RandomTinyScene(seed));
+    const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+    const SetCoverPlanOptions o = TinyOptions();
+    ASSERT_LE(MakeCandidates(scene, o.grid).size(), 60u);
+    const Reference ref = ReferenceFor(scene, engine, o, 1);
+    if (ref.optimum > 4) continue;
+    StopToken stop;
+    const PlanSummary s = PlanSetCover(scene, engine, o, stop);
+    EXPECT_EQ(s.cameras, ref.optimum) << "seed " << seed;
+    EXPECT_TRUE(s.optimal_for_grid);
+    EXPECT_EQ(s.uncoverable, ref.uncoverable);
+    EXPECT_EQ(s.continuous_lower_bound, 0);
+    EXPECT_TRUE(OutOfBounds(s.layout, scene).empty());
+    for (const PlacedCamera& c : s.layout.cameras) {
+      EXPECT_NE(c.rail.has_value(), c.surface.has_value());
+      used_surface += c.surface.has_value();
+    }
+    // The file keeps the surface placements and passes the scene checks.
+    const Layout reread = FromJson(ToJson(s.layout), "plan.json", &scene);
+    EXPECT_EQ(EvaluateLayout(scene, reread).report.k_covered + ref.uncoverable,
+              engine.roi().size());
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+  EXPECT_GT(used_surface, 0);
+}
+
+// Per-rail bounds with refinement on: the refined cameras stay inside their
+// rail's bounds, not only the global ones.
+TEST(SetCoverPlanner, RefinementKeepsPerRailBounds) {
+  geometry::Scene scene = testing::CornerScene();
+  const geometry::StateBounds rail = testing::WithAngles(scene.bounds, 28, 34, -15, 15);
+  scene.rail_bounds = {rail};
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  SetCoverPlanOptions o = TinyOptions();
+  o.grid.s_step_m = 0.3;
+  o.grid.pitch_step_rad = DegToRad(3);
+  o.grid.yaw_step_rad = DegToRad(5);
+  o.refine = true;
+  o.refine_options.max_evaluations = 150;
+  o.refine_options.final.max_passes = 2;
+  StopToken stop;
+  const PlanSummary s = PlanSetCover(scene, engine, o, stop);
+  ASSERT_GT(s.cameras, 0);
+  EXPECT_TRUE(OutOfBounds(s.layout, scene).empty());
+  for (const PlacedCamera& c : s.layout.cameras) {
+    ASSERT_TRUE(c.rail);
+    testing::ExpectWithinBounds(c.rail->state.pitch, c.rail->state.yaw_offset, rail,
+                                c.id);
+  }
 }
 
 }  // namespace

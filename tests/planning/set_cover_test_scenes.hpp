@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bounds_check.hpp"
 #include "vantage/coverage/bitset.hpp"
 #include "vantage/geometry/scene.hpp"
 #include "vantage/geometry/units.hpp"
@@ -90,6 +91,37 @@ inline geometry::Scene RandomTinyScene(uint64_t seed) {
   s.roi.boxes.push_back(box);
   s.requirements.occlusion = false;
   return s;
+}
+
+// `scene` with a ceiling surface at 2.6 m over its ROI's xy extent (0.75 m
+// spacing: 6 positions) looking straight down, turned 0-90 deg from +x, and the
+// rail restricted to its own tighter bounds (pitch 25-35, yaw -20-20 deg).
+inline geometry::Scene WithCeilingAndRailBounds(geometry::Scene s) {
+  const geometry::RoiBox& roi = s.roi.boxes.front();
+  s.surfaces.push_back(geometry::Surface::Ceiling("ceiling",
+                                                  {{roi.min.x(), roi.min.y()},
+                                                   {roi.max.x(), roi.min.y()},
+                                                   {roi.max.x(), roi.max.y()},
+                                                   {roi.min.x(), roi.max.y()}},
+                                                  2.6, 0.0, 0.75));
+  s.surface_bounds = {WithAngles(s.bounds, 90.0, 90.0, 0.0, 90.0)};
+  const geometry::StateBounds rail = WithAngles(s.bounds, 25.0, 35.0, -20.0, 20.0);
+  s.rail_bounds.assign(s.rails.size(), rail);
+  return s;
+}
+
+// CornerScene plus a second, straight rail (2, 2) -> (0, 2) at 2 m with its own
+// bounds: pitch [pitch_lo, pitch_hi], yaw offset [yaw_lo, yaw_hi] (deg); the
+// first rail keeps the global bounds.
+inline geometry::Scene TwoRailsWithOwnBounds(double pitch_lo, double pitch_hi,
+                                             double yaw_lo, double yaw_hi) {
+  geometry::Scene scene = CornerScene();
+  scene.rails.emplace_back("second",
+                           std::vector<Eigen::Vector3d>{{2.0, 2.0, 2.0}, {0.0, 2.0, 2.0}},
+                           false, geometry::InwardSide::kLeft, 0.05);
+  scene.rail_bounds = {scene.bounds,
+                       WithAngles(scene.bounds, pitch_lo, pitch_hi, yaw_lo, yaw_hi)};
+  return scene;
 }
 
 // Exhaustive minimum number of the sets whose union meets `need` k times;

@@ -10,6 +10,7 @@
 #include "vantage/geometry/camera_model.hpp"
 #include "vantage/geometry/rail.hpp"
 #include "vantage/geometry/room.hpp"
+#include "vantage/geometry/surface.hpp"
 #include "vantage/geometry/units.hpp"
 
 namespace vantage::geometry {
@@ -69,11 +70,23 @@ struct Scene {
   Room room;
   std::vector<Rail> rails;
   CameraModel camera;
-  StateBounds bounds;
+  StateBounds bounds;  // the global bounds: the default of every rail and surface
+  // Per rail / per surface bounds, parallel to `rails` / `surfaces` (the loader
+  // fills them, missing keys taken from `bounds`); a scene built in code may leave
+  // them empty, and then `bounds` applies. Use RailBounds / SurfaceBounds.
+  std::vector<StateBounds> rail_bounds;
+  std::vector<Surface> surfaces;  // mounting surfaces (ceilings, wall patches)
+  std::vector<StateBounds> surface_bounds;
   RoiSpec roi;
   Requirements requirements;
 
   const Rail* FindRail(const std::string& id) const;
+  const Surface* FindSurface(const std::string& id) const;
+  // Index into rails / surfaces, -1 when no such id.
+  int RailIndex(const std::string& id) const;
+  int SurfaceIndex(const std::string& id) const;
+  const StateBounds& RailBounds(size_t rail) const;
+  const StateBounds& SurfaceBounds(size_t surface) const;
 };
 
 }  // namespace vantage::geometry

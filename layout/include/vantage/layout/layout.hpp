@@ -13,6 +13,7 @@
 #include "vantage/geometry/pose.hpp"
 #include "vantage/geometry/rail.hpp"
 #include "vantage/geometry/scene.hpp"
+#include "vantage/geometry/surface.hpp"
 
 namespace vantage::layout {
 
@@ -22,11 +23,18 @@ struct RailPlacement {
   geometry::RailState state;  // s (m), pitch and yaw_offset (rad)
 };
 
+// Where on which mounting surface a camera is mounted (geometry/surface.hpp).
+struct SurfacePlacement {
+  std::string surface_id;        // a Surface::id() of the scene
+  geometry::SurfaceState state;  // u, v (m), pitch and yaw_offset (rad)
+};
+
 struct PlacedCamera {
   std::string id;                                      // unique within the layout
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world frame, m
   geometry::YawPitchRoll orientation;                  // rad, see pose.hpp
   std::optional<RailPlacement> rail;                   // absent: free-standing
+  std::optional<SurfacePlacement> surface;             // on a surface (never with `rail`)
 
   geometry::Pose world_T_camera() const {
     return geometry::MakeWorldTCamera(position, orientation);
@@ -62,6 +70,18 @@ struct Layout {
 // A camera on `rail` in `state`: position and orientation from Rail::WorldTCamera.
 PlacedCamera MakeRailCamera(std::string id, const geometry::Rail& rail,
                             const geometry::RailState& state);
+
+// A camera on `surface` in `state`: position and orientation from
+// Surface::WorldTCamera.
+PlacedCamera MakeSurfaceCamera(std::string id, const geometry::Surface& surface,
+                               const geometry::SurfaceState& state);
+
+// Cameras whose mount state lies outside its rail's or surface's bounds
+// (Scene::RailBounds / SurfaceBounds; slack 1e-6 rad for rounded files), one
+// message each, in camera order, e.g. `cam2: pitch 35 deg outside rail "wall"'s
+// [10, 20] deg`. Mounts unknown to the scene and free-standing cameras are skipped
+// (ValidateAgainstScene reports unknown ids).
+std::vector<std::string> OutOfBounds(const Layout& layout, const geometry::Scene& scene);
 
 // A rail camera's state as the optimisers produce it: the same two fields as
 // PlacedCamera::rail, so one type.

@@ -1,12 +1,15 @@
 #pragma once
-// Candidate camera states on a grid along the scene's rails, and their coverage
-// sets (computed once, in parallel) for the set-cover planner.
+// Candidate camera states on a grid along the scene's rails and over its mounting
+// surfaces, and their coverage sets (computed once, in parallel) for the
+// set-cover planner.
 //
 // Grid, per rail: s = 0, ds, 2 ds, ... plus the rail's end (open rails; closed
 // rails wrap and have no end sample), plus every interior vertex (where the
-// corner-bisector yaw reference applies, Rail::BaseYawAt); pitch and yaw offset
-// evenly spaced over the scene's bounds with both limits included and spacing
-// <= the requested step. Units: m and rad.
+// corner-bisector yaw reference applies, Rail::BaseYawAt); per surface: the
+// (u, v) grid of geometry::SurfaceGrid at the surface's spacing_m. Pitch and yaw
+// offset evenly spaced over the rail's or surface's own bounds
+// (Scene::RailBounds / SurfaceBounds) with both limits included and spacing <=
+// the requested step. Units: m and rad.
 
 #include <cstddef>
 #include <string>
@@ -35,8 +38,10 @@ struct CandidateGridOptions {
 };
 
 struct Candidate {
-  int rail = 0;               // index into scene.rails
+  int rail = 0;               // index into scene.rails (a rail candidate)
   geometry::RailState state;  // s (m), pitch, yaw_offset (rad)
+  int surface = -1;           // index into scene.surfaces; -1 = a rail candidate
+  geometry::SurfaceState surface_state;  // u, v (m), pitch, yaw_offset (rad)
 };
 
 // Evenly spaced samples over [lo, hi], both ends included, spacing <= step
@@ -47,8 +52,9 @@ std::vector<double> AxisSamples(double lo, double hi, double step);
 std::vector<double> RailSSamples(const geometry::Rail& rail, double s_step_m,
                                  bool include_vertices);
 
-// Every candidate: rails in scene order, then s, pitch, yaw ascending (the order
-// is part of the determinism contract: greedy and ILP ties go to lower indices).
+// Every candidate: rails in scene order, then s, pitch, yaw ascending, then
+// surfaces in scene order, then u, v, pitch, yaw ascending (the order is part of
+// the determinism contract: greedy and ILP ties go to lower indices).
 // Throws std::invalid_argument when options.validate() fails or there are no
 // rails.
 std::vector<Candidate> MakeCandidates(const geometry::Scene& scene,
@@ -60,6 +66,14 @@ std::vector<Candidate> MakeCandidates(const geometry::Scene& scene,
 size_t CountCandidates(const geometry::Scene& scene, const CandidateGridOptions& options);
 
 geometry::Pose CandidatePose(const geometry::Scene& scene, const Candidate& candidate);
+// The candidate as a layout camera (rail or surface placement) with id `id`.
+layout::PlacedCamera CandidateCamera(const geometry::Scene& scene,
+                                     const Candidate& candidate, std::string id);
+// A layout of candidates[j] for j in `chosen`, ids cam1, cam2, ... in order
+// (as LayoutFromRailStates).
+Layout LayoutFromCandidates(const geometry::Scene& scene,
+                            const std::vector<Candidate>& candidates,
+                            const std::vector<int>& chosen);
 std::vector<geometry::Pose> CandidatePoses(const geometry::Scene& scene,
                                            const std::vector<Candidate>& candidates);
 

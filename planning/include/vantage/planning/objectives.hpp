@@ -7,10 +7,16 @@
 //           order: rail r owns [offset_r, offset_r + length_r), the last rail also
 //           owns its end; offset_0 = 0. A one-rail scene (the seed lab) is the
 //           paper's x_state in [0, 12.73] m.
-//   pitch = rad, positive looks down, in [bounds.pitch_min, bounds.pitch_max];
+//   pitch = rad, positive looks down, in the owning rail's
+//           [pitch_min, pitch_max] (Scene::RailBounds);
 //   yaw   = yaw offset (rad) from the rail's inward normal / corner bisector, in
-//           [bounds.yaw_offset_min, bounds.yaw_offset_max].
-// The pose is geometry::Rail::WorldTCamera of the owning rail (roll 0).
+//           the owning rail's [yaw_offset_min, yaw_offset_max].
+// The pose is geometry::Rail::WorldTCamera of the owning rail (roll 0). With
+// per-rail bounds the space is not a box: FullBox is the hull of every rail's
+// bounds, and WorldTCamera / ToRailState project pitch and yaw onto the owning
+// rail's bounds, so every state an optimiser proposes maps inside them.
+// Mounting surfaces are not part of this space (their cameras stay fixed in the
+// refinement; the paper's PSO refuses scenes with surfaces).
 //
 // The optimisers minimise the coverage *deficit* D = sum over points of
 // max(0, k - n(P)) (k = scene.requirements.k). For the paper's k = 1 it is the
@@ -67,7 +73,8 @@ class RailStateSpace {
   // Throws std::invalid_argument when the rail id is not in the scene.
   CameraState FromRailState(const RailCameraState& state) const;
 
-  // The paper's extreme limits: s over all rails, pitch and yaw from scene.bounds.
+  // The paper's extreme limits: s over all rails, pitch and yaw over the hull of
+  // the rails' bounds.
   StateBox FullBox() const;
   // The paper's readjust box around `state`: +-readjust_s_m, +-readjust_pitch,
   // +-readjust_yaw, truncated to the limits and to the span of the camera's own
@@ -83,6 +90,10 @@ class RailStateSpace {
   const geometry::Scene& scene() const { return *scene_; }
 
  private:
+  // The rail state of `state` (pitch and yaw projected onto the rail's bounds)
+  // and its rail index.
+  geometry::RailState OnRail(const CameraState& state, int* rail) const;
+
   const geometry::Scene* scene_;
   std::vector<double> offsets_;  // rail r spans [offsets_[r], offsets_[r+1]]
 };

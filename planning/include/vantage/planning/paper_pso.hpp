@@ -92,8 +92,9 @@ struct PaperOptions {
 // engine.VisibleMany), kIncomplete when max_cameras or the add retries ran out,
 // kStopped when `stop` fired: the layout is then the last complete step's (a stop
 // in an add step drops that camera; in readjust/final the best layout found so
-// far). Throws std::invalid_argument when options.validate() fails or the scene
-// has no rails. Log lines: {"phase", "call", "cameras", "uncovered", "sum_n",
+// far). Throws std::invalid_argument when options.validate() fails, the scene
+// has no rails or has mounting surfaces (not in its state space). Log lines:
+// {"phase", "call", "cameras", "uncovered", "sum_n",
 // "evaluations", "generations", "seconds", "seed"} ("uncovered" is the coverage
 // deficit of objectives.hpp: the uncovered count for k = 1).
 PlanSummary PlanPaper(const geometry::Scene& scene,

@@ -21,7 +21,8 @@
 // result is the best exactly-feasible point seen, and a change is accepted only if
 // it keeps zero uncovered points and strictly improves the exact objective. For
 // kSumN the paper's final step (paper_pso.hpp) then runs from the refined layout.
-// Free-standing cameras (no rail placement) stay fixed and count for coverage.
+// Free-standing and surface cameras (no rail placement) stay fixed and count for
+// coverage; rail cameras move within their own rail's bounds.
 // Deterministic: same input and options => the same layout (NLopt's local
 // algorithms are deterministic; sums are taken in a fixed order).
 

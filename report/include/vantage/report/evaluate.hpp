@@ -45,6 +45,10 @@ struct Evaluation {
   bool occlusion_used = false;      // rays were cast (option, scene and room agree)
   size_t occluder_triangles = 0;    // triangles of the room mesh when used
   std::optional<VolumeEvaluation> volume;  // when EvaluateOptions::volume
+  // Cameras outside their rail's or surface's bounds (layout::OutOfBounds):
+  // reported as warnings; the bounds are the planners' search space, not a
+  // coverage requirement, so they do not change complete().
+  std::vector<std::string> out_of_bounds;
   bool all_k_covered() const { return report.k_covered == report.points; }
   // Every cell certified (volume evaluated), else all_k_covered().
   bool complete() const {

@@ -42,8 +42,14 @@ struct MountingInstructions {
   Eigen::Vector3d nearest_vertex_world = Eigen::Vector3d::Zero();
   double from_nearest_vertex_m = 0.0;
   bool towards_end = true;
+  // A surface camera (rail_id empty): the surface and the camera's 2-D surface
+  // coordinates (geometry/surface.hpp: a ceiling's are world x and y).
+  std::string surface_id;  // empty: not on a surface
+  double surface_u_m = 0.0;
+  double surface_v_m = 0.0;
   // World yaw of the wall's inward normal (or the corner bisector) at s, the
-  // reference the layout's yaw offset is measured from.
+  // reference the layout's yaw offset is measured from (a surface: its
+  // reference yaw).
   double wall_normal_yaw_rad = 0.0;
 
   Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
@@ -70,7 +76,8 @@ struct MountingInstructions {
 MountingInstructions ComputeMounting(const geometry::Scene& scene,
                                      const layout::PlacedCamera& camera);
 
-// The xy bounding box of the scene's rails, room solids and ROI (no cameras):
+// The xy bounding box of the scene's rails, surfaces, room solids and ROI (no
+// cameras):
 // the walls of a rectangular room. Empty box when the scene has none of them.
 Eigen::AlignedBox2d PlanExtent(const geometry::Scene& scene);
 

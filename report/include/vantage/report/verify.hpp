@@ -41,7 +41,8 @@ const char* ToString(CameraVerdict verdict);  // "PASS", "ADJUST", "MISSING", "U
 struct CameraCheck {
   std::string id;
   CameraVerdict verdict = CameraVerdict::kPass;
-  std::string rail_id;  // the planned rail; empty for free cameras
+  std::string rail_id;     // the planned rail; empty for free cameras
+  std::string surface_id;  // the planned surface; empty unless on one
   Eigen::Vector3d planned_position = Eigen::Vector3d::Zero();
   Eigen::Vector3d built_position = Eigen::Vector3d::Zero();
   geometry::YawPitchRoll planned, built;
@@ -96,6 +97,9 @@ struct VerifyReport {
   // VerifyOptions::volume: cells certified / uncertain / uncovered with the
   // as-built poses, full and reduced FOV.
   std::optional<coverage::VolumeCounts> volume_full, volume_reduced;
+  // Planned cameras outside their rail's or surface's bounds (layout::OutOfBounds):
+  // warnings, the verdicts and exit code do not depend on them.
+  std::vector<std::string> out_of_bounds;
 
   // Every planned camera measured and PASS, none unplanned.
   bool all_pass() const;
