@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -224,6 +225,62 @@ struct Exact {
   double margin = -std::numeric_limits<double>::infinity();
 };
 
+// A surface camera the refinement moves: (u, v) within +-readjust_s_m of its
+// input and inside the polygon (a point outside is moved to the nearest point
+// of the boundary), pitch and yaw offset within +-readjust of the input and
+// inside the surface's bounds. Box index 0 = u, 1 = v, 2 = pitch, 3 = yaw.
+struct SurfaceMover {
+  size_t camera = 0;  // index into the layout
+  const geometry::Surface* surface = nullptr;
+  geometry::SurfaceState initial;
+  std::array<double, 4> lo{}, hi{};
+
+  geometry::SurfaceState At(const double* unit) const {
+    double v[4];
+    for (int d = 0; d < 4; ++d)
+      v[d] = std::clamp(lo[d] + unit[d] * (hi[d] - lo[d]), lo[d], hi[d]);
+    Eigen::Vector2d q(v[0], v[1]);
+    if (!surface->Contains(q.x(), q.y(), 0.0)) q = NearestOnBoundary(q);
+    return {q.x(), q.y(), v[2], v[3]};
+  }
+  Eigen::Vector2d NearestOnBoundary(const Eigen::Vector2d& p) const {
+    const auto& poly = surface->polygon_uv();
+    Eigen::Vector2d best = poly.front();
+    double best_d = INFINITY;
+    for (size_t i = 0, n = poly.size(); i < n; ++i) {
+      const Eigen::Vector2d a = poly[i], d = poly[(i + 1) % n] - a;
+      const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      const Eigen::Vector2d c = a + t * d;
+      if ((c - p).norm() < best_d) {
+        best_d = (c - p).norm();
+        best = c;
+      }
+    }
+    return best;
+  }
+};
+
+SurfaceMover MakeSurfaceMover(size_t camera, const geometry::Surface& surface,
+                              const geometry::StateBounds& b,
+                              const geometry::SurfaceState& s) {
+  SurfaceMover m;
+  m.camera = camera;
+  m.surface = &surface;
+  m.initial = s;
+  const double c[4] = {s.u, s.v, s.pitch, s.yaw_offset};
+  const double half[4] = {b.readjust_s_m, b.readjust_s_m, b.readjust_pitch,
+                          b.readjust_yaw};
+  const double lo[4] = {-INFINITY, -INFINITY, b.pitch_min, b.yaw_offset_min};
+  const double hi[4] = {INFINITY, INFINITY, b.pitch_max, b.yaw_offset_max};
+  for (int d = 0; d < 4; ++d) {
+    m.lo[d] = std::max(lo[d], c[d] - half[d]);
+    m.hi[d] = std::min(hi[d], c[d] + half[d]);
+    // A state a rounding error outside its bounds still gets a valid box.
+    if (m.hi[d] < m.lo[d]) m.lo[d] = m.hi[d] = c[d];
+  }
+  return m;
+}
+
 }  // namespace
 
 std::string RefineOptions::validate() const {
@@ -265,11 +322,22 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
   summary.method = sum_mode ? "refine-sum-n" : "refine-margin";
   summary.layout = input;
 
-  // Movable rail cameras and fixed free-standing ones.
+  // Movable rail and surface cameras, and fixed free-standing ones.
   const detail::MovableSplit split = detail::SplitMovable(space, input);
   const std::vector<size_t>& movable = split.movable;
   const std::vector<CameraState>& initial = split.states;
-  const std::vector<geometry::Pose>& fixed_poses = split.fixed_poses;
+  std::vector<SurfaceMover> surface_movers;
+  std::vector<geometry::Pose> fixed_poses;
+  for (size_t i = 0; i < input.cameras.size(); ++i) {
+    const layout::PlacedCamera& cam = input.cameras[i];
+    if (cam.rail) continue;
+    const int f = cam.surface ? scene.SurfaceIndex(cam.surface->surface_id) : -1;
+    if (f >= 0)
+      surface_movers.push_back(MakeSurfaceMover(
+          i, scene.surfaces[f], scene.SurfaceBounds(f), cam.surface->state));
+    else
+      fixed_poses.push_back(cam.world_T_camera());
+  }
   const std::vector<Bitset> fixed_sets = engine.VisibleMany(fixed_poses);
   const std::vector<Bitset> input_sets = engine.VisibleMany(input.Poses());
   const uint64_t input_sum_n = SumN(input_sets);
@@ -303,20 +371,31 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
     summary.notes.push_back("the input layout does not cover every point: unchanged");
     return finish(PlanSummary::Status::kIncomplete);
   }
-  if (movable.empty()) {
-    summary.notes.push_back("no rail cameras to refine");
+  if (movable.empty() && surface_movers.empty()) {
+    summary.notes.push_back("no rail or surface cameras to refine");
     return finish(PlanSummary::Status::kComplete);
   }
 
   // Exact evaluation of movable states (with the fixed cameras).
   ObjectiveScratch scratch;
-  auto exact = [&](const std::vector<CameraState>& states) {
+  auto surface_poses = [&](const std::vector<geometry::SurfaceState>& ss) {
+    std::vector<geometry::Pose> poses;
+    for (size_t j = 0; j < ss.size(); ++j)
+      poses.push_back(surface_movers[j].surface->WorldTCamera(ss[j]));
+    return poses;
+  };
+  auto exact = [&](const std::vector<CameraState>& states,
+                   const std::vector<geometry::SurfaceState>& ss) {
     Exact e;
-    std::vector<Bitset> sets(states.size());
+    std::vector<Bitset> sets(states.size() + ss.size());
     std::vector<geometry::Pose> poses;
     for (size_t i = 0; i < states.size(); ++i) {
       poses.push_back(space.WorldTCamera(states[i]));
       objective.Visible(poses.back(), &sets[i], &scratch);
+    }
+    for (const geometry::Pose& p : surface_poses(ss)) {
+      poses.push_back(p);
+      objective.Visible(p, &sets[poses.size() - 1], &scratch);
     }
     for (size_t i = 0; i < fixed_sets.size(); ++i) {
       sets.push_back(fixed_sets[i]);
@@ -347,15 +426,26 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
     }
     return states;
   };
+  // Surface dimensions follow the rail ones in the NLopt vector, 4 per camera.
+  const size_t surface_base = 3 * initial.size();
+  auto to_surface = [&](const double* u) {
+    std::vector<geometry::SurfaceState> ss;
+    for (size_t j = 0; j < surface_movers.size(); ++j)
+      ss.push_back(surface_movers[j].At(u + surface_base + 4 * j));
+    return ss;
+  };
+  std::vector<geometry::SurfaceState> initial_surface;
+  for (const SurfaceMover& m : surface_movers) initial_surface.push_back(m.initial);
 
   const Surrogate surrogate(engine, options, k);
   std::vector<CameraState> best_states = initial;
-  Exact best = exact(initial);
+  std::vector<geometry::SurfaceState> best_surface = initial_surface;
+  Exact best = exact(initial, initial_surface);
   int evaluations = 0;
   bool stopped = false;
   const auto nlopt_start = Clock::now();
 
-  const unsigned dim = static_cast<unsigned>(3 * initial.size());
+  const unsigned dim = static_cast<unsigned>(surface_base + 4 * surface_movers.size());
   std::vector<double> u(dim), lb(dim, 0.0), ub(dim, 1.0), step(dim);
   for (size_t c = 0; c < initial.size(); ++c) {
     const CameraState& s = initial[c];
@@ -368,6 +458,19 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
       step[3 * c + d] = options.initial_step > 0.0 ? options.initial_step
                         : sum_mode                 ? 0.01
                                                    : 0.25;
+    }
+  }
+  for (size_t j = 0; j < surface_movers.size(); ++j) {
+    const SurfaceMover& m = surface_movers[j];
+    const double v[4] = {m.initial.u, m.initial.v, m.initial.pitch, m.initial.yaw_offset};
+    for (int d = 0; d < 4; ++d) {
+      const size_t at = surface_base + 4 * j + d;
+      const double width = m.hi[d] - m.lo[d];
+      u[at] = width > 1e-12 ? (v[d] - m.lo[d]) / width : 0.0;
+      if (!(width > 1e-12)) ub[at] = 0.0;
+      step[at] = options.initial_step > 0.0 ? options.initial_step
+                 : sum_mode                 ? 0.01
+                                            : 0.25;
     }
   }
 
@@ -387,14 +490,17 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
       }
       ++evaluations;
       const std::vector<CameraState> states = to_states(x);
+      const std::vector<geometry::SurfaceState> ss = to_surface(x);
       std::vector<geometry::Pose> poses;
       for (const auto& s : states) poses.push_back(space.WorldTCamera(s));
+      for (const auto& p : surface_poses(ss)) poses.push_back(p);
       for (const auto& p : fixed_poses) poses.push_back(p);
       const double value = surrogate.Value(poses);
-      const Exact e = exact(states);
+      const Exact e = exact(states, ss);
       if (better(e, best)) {
         best = e;
         best_states = states;
+        best_surface = ss;
       }
       if (progress && evaluations % 50 == 0)
         progress(Progress{"refine", static_cast<int>(input.cameras.size()), 0, 0,
@@ -432,13 +538,18 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
   std::vector<CameraState> states = best_states;
   const bool run_final = sum_mode ? options.final_step : options.final_step_for_margin;
   int call = 0;
-  if (run_final && !stopped) {
-    const detail::FinalStepResult f = detail::RunFinalStep(
-        space, objective, states, fixed_sets, options.final, options.seed, &call,
-        options.threads, stop, progress, &log, start);
+  if (run_final && !stopped && !states.empty()) {
+    // The paper's final step moves the rail cameras; the (refined) surface
+    // cameras count as fixed there.
+    std::vector<Bitset> still = fixed_sets;
+    for (auto& set : engine.VisibleMany(surface_poses(best_surface)))
+      still.push_back(std::move(set));
+    const detail::FinalStepResult f =
+        detail::RunFinalStep(space, objective, states, still, options.final, options.seed,
+                             &call, options.threads, stop, progress, &log, start);
     // In margin mode the final step may lower the margin: take it only if it
     // keeps the margin (it never loses coverage).
-    const Exact e = exact(f.states);
+    const Exact e = exact(f.states, best_surface);
     if (sum_mode || !(e.margin < best.margin)) states = f.states;
     stopped = f.stopped;
   }
@@ -448,6 +559,15 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
     auto& cam = summary.layout.cameras[movable[m]];
     const RailCameraState rs = space.ToRailState(states[m]);
     cam = MakeRailCamera(cam.id, *scene.FindRail(rs.rail_id), rs.state);
+  }
+  for (size_t j = 0; j < surface_movers.size(); ++j) {
+    const SurfaceMover& m = surface_movers[j];
+    const geometry::SurfaceState& ss = best_surface[j];
+    if (ss.u == m.initial.u && ss.v == m.initial.v && ss.pitch == m.initial.pitch &&
+        ss.yaw_offset == m.initial.yaw_offset)
+      continue;  // untouched: keeps its input record
+    auto& cam = summary.layout.cameras[m.camera];
+    cam = layout::MakeSurfaceCamera(cam.id, *m.surface, ss);
   }
   const std::string algorithm_label =
       options.algorithm != "auto" ? options.algorithm : (sum_mode ? "bobyqa" : "sbplx");

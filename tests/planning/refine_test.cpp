@@ -151,5 +151,48 @@ TEST(Refine, StopKeepsAValidLayout) {
   EXPECT_EQ(ToJson(r.layout), ToJson(input));
 }
 
+// Surface cameras move too: the hand layout with two of its rail cameras
+// replaced by ceiling cameras looking straight down keeps full coverage, sum n
+// does not fall, and every surface camera stays on its polygon, inside its
+// bounds and within its readjust box (the layout file passes the scene checks).
+TEST(Refine, MovesSurfaceCamerasInsideTheirSurfaceAndBounds) {
+  geometry::Scene scene = testing::TinyScene();
+  scene.surfaces.push_back(geometry::Surface::Ceiling(
+      "ceiling", {{0.0, 0.0}, {2.4, 0.0}, {2.4, 1.0}, {0.0, 1.0}}, 2.9, 0.0, 0.5));
+  geometry::StateBounds ceiling = scene.bounds;
+  ceiling.pitch_min = DegToRad(70);
+  ceiling.pitch_max = DegToRad(90);
+  ceiling.yaw_offset_min = DegToRad(-90);
+  ceiling.yaw_offset_max = DegToRad(90);
+  scene.surface_bounds = {ceiling};
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  Layout input = HandLayout(scene);
+  input.cameras.push_back(
+      MakeSurfaceCamera("top1", scene.surfaces[0], {0.5, 0.5, DegToRad(90), 0.0}));
+  input.cameras.push_back(
+      MakeSurfaceCamera("top2", scene.surfaces[0], {1.9, 0.5, DegToRad(90), 0.0}));
+  const auto input_sets = engine.VisibleMany(input.Poses());
+  ASSERT_EQ(UncoveredCount(input_sets, engine.roi().size(), 1), 0u);
+  const PlanSummary r = RefineLayout(scene, engine, input, Fast(), StopToken{});
+  EXPECT_EQ(r.status, PlanSummary::Status::kComplete);
+  EXPECT_EQ(CheckUncovered(scene, r.layout), 0u);
+  EXPECT_GE(r.sum_n, SumN(input_sets));
+  EXPECT_TRUE(OutOfBounds(r.layout, scene).empty());
+  int moved = 0;
+  for (size_t i = input.cameras.size() - 2; i < input.cameras.size(); ++i) {
+    const PlacedCamera& c = r.layout.cameras[i];
+    ASSERT_TRUE(c.surface);
+    const geometry::SurfaceState& s = c.surface->state;
+    const geometry::SurfaceState& s0 = input.cameras[i].surface->state;
+    EXPECT_TRUE(scene.surfaces[0].Contains(s.u, s.v));
+    EXPECT_LE(std::abs(s.u - s0.u), scene.bounds.readjust_s_m + 1e-12);
+    EXPECT_LE(std::abs(s.v - s0.v), scene.bounds.readjust_s_m + 1e-12);
+    moved += s.u != s0.u || s.v != s0.v || s.pitch != s0.pitch ||
+             s.yaw_offset != s0.yaw_offset;
+  }
+  // The hand-placed straight-down cameras are not optimal for sum n.
+  EXPECT_GT(moved, 0);
+}
+
 }  // namespace
 }  // namespace vantage::planning

@@ -15,8 +15,8 @@
 // per-rail bounds the space is not a box: FullBox is the hull of every rail's
 // bounds, and WorldTCamera / ToRailState project pitch and yaw onto the owning
 // rail's bounds, so every state an optimiser proposes maps inside them.
-// Mounting surfaces are not part of this space (their cameras stay fixed in the
-// refinement; the paper's PSO refuses scenes with surfaces).
+// Mounting surfaces are not part of this space (the refinement moves their
+// cameras on its own, refine.cpp; the paper's PSO refuses scenes with surfaces).
 //
 // The optimisers minimise the coverage *deficit* D = sum over points of
 // max(0, k - n(P)) (k = scene.requirements.k). For the paper's k = 1 it is the

@@ -21,8 +21,11 @@
 // result is the best exactly-feasible point seen, and a change is accepted only if
 // it keeps zero uncovered points and strictly improves the exact objective. For
 // kSumN the paper's final step (paper_pso.hpp) then runs from the refined layout.
-// Free-standing and surface cameras (no rail placement) stay fixed and count for
-// coverage; rail cameras move within their own rail's bounds.
+// Rail cameras move within their own rail's bounds. Surface cameras move too:
+// (u, v) within +-readjust_s_m of their input and inside the surface's polygon
+// (a point outside goes to the nearest boundary point), pitch and yaw within
+// +-readjust and the surface's bounds; the paper's final step after NLopt moves
+// only the rail cameras. Free-standing cameras stay fixed and count for coverage.
 // Deterministic: same input and options => the same layout (NLopt's local
 // algorithms are deterministic; sums are taken in a fixed order).
 
