@@ -624,10 +624,12 @@ void DrawSurfaces(cairo_t* cr, const PlanData& d, const View& v, double font,
     cairo_stroke(cr);
     NoDash(cr);
     Font(cr, font);
-    const std::string name =
-        std::string(surface.kind() == geometry::SurfaceKind::kCeiling ? "ceiling "
-                                                                      : "surface ") +
-        surface.id();
+    // "ceiling <id>" / "surface <id>", or the id alone when it says so itself.
+    const std::string kind =
+        surface.kind() == geometry::SurfaceKind::kCeiling ? "ceiling" : "surface";
+    const std::string name = surface.id().find(kind) != std::string::npos
+                                 ? surface.id()
+                                 : kind + " " + surface.id();
     const Vector2d q = pts.front() + Vector2d(4.0, 6.0);
     taken->push_back(CentredBox(cr, q, name));
     BoxedText(cr, q.x(), q.y(), name, kSurfaceColour);
@@ -1362,9 +1364,14 @@ void DrawCameraSheet(cairo_t* cr, const PlanData& d, size_t i, int page_no, int 
   SetColour(cr, kInk);
   Text(cr, m, ly, "Installed (fill in)");
   Font(cr, 8.5);
+  const bool on_surface = !d.mounts[i].surface_id.empty();
   const char* fields[] = {
-      "s along the rail (m)", "height (m)",    "yaw from the wall (\u00b0)",
-      "pitch (\u00b0)",       "roll (\u00b0)", "date / initials"};
+      on_surface ? "u, v on the surface (m)" : "s along the rail (m)",
+      "height (m)",
+      on_surface ? "yaw from the reference (\u00b0)" : "yaw from the wall (\u00b0)",
+      "pitch (\u00b0)",
+      "roll (\u00b0)",
+      "date / initials"};
   cairo_set_line_width(cr, 0.5);
   for (const char* f : fields) {
     ly += 8.0 * kPtPerMm;
