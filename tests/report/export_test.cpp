@@ -242,6 +242,53 @@ TEST(Export, CsvReadsBackToThePoses) {
   EXPECT_EQ(rows, layout.cameras.size());
 }
 
+// A wall-patch camera: the mounting record and the CSV name the surface and its
+// (u, v); the yaw is split into the patch's reference (its normal) and the
+// offset from it; the rail columns stay empty.
+TEST(Export, SurfaceCamerasStateTheSurfaceAndTheirCoordinates) {
+  geometry::Scene scene = TestScene();
+  // The wall y = 3 seen from the room (-y side): +x is to the right, so the
+  // corners run counter-clockwise from (0, 3, 1.5) towards +x; it looks -y.
+  scene.surfaces.push_back(geometry::Surface::Patch(
+      "north", {{0, 3, 1.5}, {3, 3, 1.5}, {3, 3, 2.7}, {0, 3, 2.7}}, 0.0, 0.5));
+  Layout layout = PlannedLayout(scene);
+  layout.cameras.push_back(MakeSurfaceCamera("n1", scene.surfaces[0],
+                                             {1.25, 0.5, DegToRad(30), DegToRad(20)}));
+  const MountingInstructions m = ComputeMounting(scene, layout.cameras[1]);
+  EXPECT_TRUE(m.rail_id.empty());
+  EXPECT_EQ(m.surface_id, "north");
+  EXPECT_DOUBLE_EQ(m.surface_u_m, 1.25);
+  EXPECT_DOUBLE_EQ(m.surface_v_m, 0.5);
+  EXPECT_TRUE(m.position_world.isApprox(Eigen::Vector3d(1.25, 3.0, 2.0), 1e-12));
+  EXPECT_NEAR(m.wall_normal_yaw_rad, DegToRad(-90), 1e-12);
+  EXPECT_NEAR(m.yaw_from_normal_rad, DegToRad(20), 1e-12);
+  EXPECT_NEAR(m.yaw_world_rad, DegToRad(-70), 1e-12);
+  // The plan extent holds the patch.
+  EXPECT_GE(PlanExtent(scene).max().y(), 3.0);
+
+  std::istringstream csv(ExportCsv(scene, layout));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  const std::vector<std::string> header = SplitCsvLine(line);
+  auto col = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return static_cast<size_t>(it - header.begin());
+  };
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(SplitCsvLine(line)[col("surface_id")], "");  // the rail camera
+  ASSERT_TRUE(std::getline(csv, line));
+  const std::vector<std::string> f = SplitCsvLine(line);
+  ASSERT_EQ(f.size(), header.size());
+  EXPECT_EQ(f[col("rail_id")], "");
+  EXPECT_EQ(f[col("s_m")], "");
+  EXPECT_EQ(f[col("surface_id")], "north");
+  EXPECT_EQ(f[col("surface_u_m")], "1.2500");
+  EXPECT_EQ(f[col("surface_v_m")], "0.5000");
+  EXPECT_NEAR(std::stod(f[col("yaw_from_normal_deg")]), 20.0, 1e-3);
+  EXPECT_NEAR(std::stod(f[col("wall_normal_yaw_deg")]), -90.0, 1e-3);
+}
+
 TEST(Export, JsonRoundTripGivesIdenticalPoses) {
   const geometry::Scene scene = TestScene();
   Layout layout = ThreeCameras(scene);

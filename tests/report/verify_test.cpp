@@ -265,6 +265,35 @@ TEST(Verify, FreeCameraUsesItsViewingDirection) {
   EXPECT_TRUE(Contains(left.cameras[0].corrections, "move 50 mm to the right"));
 }
 
+// A ceiling camera's position error is in the ceiling's frame (along u = x,
+// "in" = v = y, up), its surface id in the JSON report; a planned camera
+// outside its surface's bounds is listed, without changing the verdicts.
+TEST(Verify, CeilingCameraUsesTheSurfaceFrame) {
+  geometry::Scene scene = TestScene();
+  scene.surfaces.push_back(
+      geometry::Surface::Ceiling("top", {{0, 0}, {3, 0}, {3, 3}, {0, 3}}, 2.9, 0.0, 0.5));
+  geometry::StateBounds b = scene.bounds;
+  b.pitch_min = DegToRad(80);
+  b.pitch_max = DegToRad(90);
+  scene.surface_bounds = {b};
+  Layout layout;
+  layout.cameras.push_back(
+      MakeSurfaceCamera("c1", scene.surfaces[0], {1.8, 1.6, DegToRad(75.0), 0.3}));
+  const VerifyReport r =
+      Verify(scene, layout, Perturbed(layout, {0.01, -0.02, 0}, 0, 0, 0));
+  EXPECT_TRUE(r.cameras[0].error_mount.isApprox(Eigen::Vector3d(0.01, -0.02, 0), 1e-12));
+  EXPECT_EQ(r.cameras[0].surface_id, "top");
+  EXPECT_TRUE(r.cameras[0].rail_id.empty());
+  ASSERT_EQ(r.out_of_bounds.size(), 1u);
+  EXPECT_NE(r.out_of_bounds[0].find("c1: pitch 75 deg outside surface \"top\""),
+            std::string::npos)
+      << r.out_of_bounds[0];
+  EXPECT_TRUE(r.all_pass());
+  const nlohmann::json j = nlohmann::json::parse(VerifyReportToJson(r));
+  EXPECT_EQ(j["cameras"][0]["surface_id"], "top");
+  EXPECT_EQ(j["out_of_bounds"].size(), 1u);
+}
+
 TEST(Verify, CoverageMatchesABruteForceCount) {
   const geometry::Scene scene = TestScene();
   const Layout layout = PlannedLayout(scene);
