@@ -15,6 +15,7 @@ add_library(vantage_fuzz_parsers STATIC
   ${_root}/geometry/src/room.cpp
   ${_root}/geometry/src/scene.cpp
   ${_root}/geometry/src/scene_io.cpp
+  ${_root}/geometry/src/surface.cpp
   ${_root}/geometry/src/units.cpp
   ${_root}/geometry/src/yaml_reader.cpp
   ${_root}/layout/src/asbuilt_io.cpp
