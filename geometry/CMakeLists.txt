@@ -12,6 +12,7 @@ vantage_module(geometry SOURCES
   src/scene.cpp
   src/scene_io.cpp
   src/shell.cpp
+  src/surface.cpp
   src/units.cpp
   src/yaml_reader.cpp
 )

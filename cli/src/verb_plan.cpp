@@ -317,6 +317,9 @@ int RunPlan(const PlanArgs& a) {
   SetMemoryBudgetBytes(memory_limit);
   const geometry::Scene scene = geometry::LoadScene(a.scene_path);
   const bool face = a.face || scene.requirements.face.enabled;
+  if (a.method == "paper" && !scene.surfaces.empty())
+    throw vantage::InputError(a.scene_path, 0, "surfaces",
+                              "not supported by --method paper, use setcover");
   if (a.volume && face)
     throw vantage::InputError(a.scene_path, 0, "--volume",
                               "volume coverage is not for face mode (--face or the "

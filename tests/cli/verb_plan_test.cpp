@@ -339,5 +339,33 @@ TEST_F(Plan, BigHallStopsAtItsTimeLimit) {
   }
 }
 
+// --time-limit is shared out: the selection gets 60 % of it (its note quotes
+// that share, not the 60 s default), and a k = 1000 plan of the seed lab
+// (~6 000 cameras: its demand is capped at what the candidates allow) skips
+// the refinement instead of running BOBYQA in 18 000 dimensions.
+TEST_F(Plan, TimeLimitIsSharedOutAndKLargeSkipsTheRefinement) {
+  std::string text = ReadFile(SeedLabScene());
+  const size_t at = text.find("\n  k: 1\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 8, "\n  k: 1000\n");
+  const std::string scene = dir_ / "k1000.yaml";
+  WriteFile(scene, text);
+  const std::string layout = dir_ / "out/k1000.json";
+  const CliResult r = RunVantage(
+      {"plan", scene, "-o", layout, "--time-limit", "5", "--no-progress", "--json"},
+      dir_);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.out << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(r.out);
+  bool share_quoted = false, refinement_skipped = false;
+  for (const auto& note : summary["notes"]) {
+    const std::string n = note.get<std::string>();
+    share_quoted |= n.find("hit its time limit (3.0 s)") != std::string::npos;
+    refinement_skipped |= n.rfind("refinement skipped: ", 0) == 0;
+  }
+  EXPECT_TRUE(share_quoted) << r.out;
+  EXPECT_TRUE(refinement_skipped) << r.out;
+  EXPECT_GT(summary["cameras"].get<int>(), 1000) << r.out;
+}
+
 }  // namespace
 }  // namespace vantage::cli::testing

@@ -10,6 +10,7 @@ vantage_test(geometry_tests
     scene_io_room_test.cpp
     shell_test.cpp
     points_io_test.cpp
+    surface_test.cpp
     yaml_reader_test.cpp
   LIBS vantage::geometry)
 # points_io_test reads the private points_io.hpp.
