@@ -109,20 +109,37 @@
   scene.add(grid);
 
   // ---- room: every occluding triangle, as the coverage engine sees them ----
-  var roomGroup = new THREE.Group();
-  if (data.room.triangles.length > 0) {
+  // The ceiling (horizontal triangles at the room's top) is its own group,
+  // hidden at first: seen from above it would hide the room it closes.
+  var roomGroup = new THREE.Group(), ceilingGroup = new THREE.Group();
+  function addTriangles(group, tris) {
+    if (tris.length === 0) return;
     var g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.Float32BufferAttribute(data.room.vertices, 3));
-    g.setIndex(data.room.triangles);
+    g.setIndex(tris);
     var flat = g.toNonIndexed();  // one normal per face: flat shading of boxes
     flat.computeVertexNormals();
-    roomGroup.add(new THREE.Mesh(flat, new THREE.MeshLambertMaterial({
+    group.add(new THREE.Mesh(flat, new THREE.MeshLambertMaterial({
       color: ROOM, transparent: true, opacity: 0.45, side: THREE.DoubleSide,
       depthWrite: false})));
-    roomGroup.add(new THREE.LineSegments(new THREE.EdgesGeometry(flat, 25),
+    group.add(new THREE.LineSegments(new THREE.EdgesGeometry(flat, 25),
       new THREE.LineBasicMaterial({color: 0x4a4740, transparent: true, opacity: 0.8})));
   }
+  if (data.room.triangles.length > 0) {
+    var zTop = -Infinity;
+    for (var zi = 2; zi < rv.length; zi += 3) zTop = Math.max(zTop, rv[zi]);
+    var walls = [], ceiling = [], t = data.room.triangles;
+    for (var ti = 0; ti < t.length; ti += 3) {
+      var top = true;
+      for (var c = 0; c < 3; ++c) top = top && Math.abs(rv[3 * t[ti + c] + 2] - zTop) < 1e-6;
+      (top ? ceiling : walls).push(t[ti], t[ti + 1], t[ti + 2]);
+    }
+    addTriangles(roomGroup, walls);
+    addTriangles(ceilingGroup, ceiling);
+  }
+  ceilingGroup.visible = false;
   scene.add(roomGroup);
+  scene.add(ceilingGroup);
 
   // ---- rails ---------------------------------------------------------------
   var railGroup = new THREE.Group();
@@ -288,6 +305,7 @@
     return box;
   }
   checkbox('room', true, function (on) { roomGroup.visible = on; });
+  checkbox('ceiling', false, function (on) { ceilingGroup.visible = on; });
   checkbox('frusta', true, function (on) { frusta.forEach(function (f) { f.group.visible = on; }); });
   checkbox('ROI points', true, function (on) { points.visible = on; });
   checkbox('only points with n < k', false, function (on) { filter.belowKOnly = on; rebuildPoints(); });
