@@ -41,9 +41,10 @@ std::string Str(double v) {
   return os.str();
 }
 
-// OBJ face indices, checked with their line before CGAL reads the file (its
-// reader drops an index past the end, leaving a face that seems to have too
-// few vertices): 1-based, or negative counting back from the last vertex.
+// OBJ vertices and face indices, checked with their line before CGAL reads the
+// file (its reader drops an index past the end, leaving a face that seems to
+// have too few vertices): 3 numbers per vertex; indices 1-based, or negative
+// counting back from the last vertex.
 void CheckObjFaceIndices(const std::string& path) {
   std::ifstream in(path);
   long long vertices = 0;
@@ -53,7 +54,13 @@ void CheckObjFaceIndices(const std::string& path) {
     std::istringstream words(line);
     std::string tag;
     words >> tag;
-    if (tag == "v") ++vertices;
+    if (tag == "v") {
+      double xyz[3];
+      if (!(words >> xyz[0] >> xyz[1] >> xyz[2]))
+        throw InputError(path, line_no, "",
+                         "a vertex needs 3 numbers (got " + line.substr(0, 40) + ")");
+      ++vertices;
+    }
     if (tag != "f") continue;
     for (std::string item; words >> item;) {
       long long index = 0;

@@ -1,7 +1,9 @@
 #include "vantage/geometry/detail/yaml_reader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <string_view>
 
@@ -25,12 +27,7 @@ std::string JoinNames(std::initializer_list<const char*> names) {
 std::string UnknownKey(const std::string& name,
                        std::initializer_list<const char*> allowed, bool suggest) {
   if (!suggest) return "unknown key (expected one of: " + JoinNames(allowed) + ")";
-  const char* best = nullptr;
-  size_t best_d = 3;  // suggest only close matches
-  for (const char* a : allowed) {
-    const size_t d = EditDistance(name, a);
-    if (d < best_d) best_d = d, best = a;
-  }
+  const char* best = ClosestKey(name, allowed);
   const std::string hint = best ? "did you mean " + Quoted(best) + "?"
                                 : "expected one of: " + JoinNames(allowed);
   return "unknown key (got " + Quoted(name) + ", " + hint + ")";
@@ -78,7 +75,35 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+const char* ClosestKey(const std::string& name,
+                       std::initializer_list<const char*> allowed) {
+  const char* best = nullptr;
+  size_t best_d = 0;
+  for (const char* a : allowed) {
+    const size_t d = EditDistance(name, a);
+    const size_t close = std::max<size_t>(1, std::max(name.size(), std::strlen(a)) / 3);
+    if (d <= close && (!best || d < best_d)) best_d = d, best = a;
+  }
+  return best;
+}
+
 namespace {
+
+// The lines of `text` (without their '\n') with their 1-based numbers: calls
+// `f(number, line)` until it returns a non-zero line number, which is returned
+// (0 when it never does).
+template <typename F>
+int FindLine(const std::string& text, F&& f) {
+  int number = 1;
+  for (size_t pos = 0; pos < text.size(); ++number) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    if (const int found = f(number, std::string_view(text.data() + pos, end - pos)))
+      return found;
+    pos = end + 1;
+  }
+  return 0;
+}
 
 // The line of a document marker (`---` at column 0) that follows content, 0 when
 // none does. Lexical: YAML::LoadAll loops forever on some later documents
@@ -86,12 +111,7 @@ namespace {
 // any scalar, so it always starts a document.
 int SecondDocumentLine(const std::string& text) {
   bool content = false;
-  int line = 1;
-  for (size_t pos = 0; pos < text.size(); ++line) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    const std::string_view l(text.data() + pos, end - pos);
-    pos = end + 1;
+  return FindLine(text, [&](int line, std::string_view l) {
     std::string_view rest = l;
     if (l.substr(0, 3) == "---" &&
         (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r')) {
@@ -102,8 +122,86 @@ int SecondDocumentLine(const std::string& text) {
     if (first != std::string_view::npos && rest[first] != '#' && rest[first] != '%' &&
         rest.substr(first, 3) != "...")
       content = true;
-  }
-  return 0;
+    return 0;
+  });
+}
+
+// The 1-based line of the first tab in a line's indentation, at or before
+// `up_to` (any line when 0); 0 when there is none. YAML forbids tabs there and
+// yaml-cpp then reports a puzzling "illegal map value" or the like.
+int TabIndentLine(const std::string& text, int up_to) {
+  const int found = FindLine(text, [&](int line, std::string_view l) {
+    if (up_to > 0 && line > up_to) return -1;  // stop: none up to `up_to`
+    const size_t first = l.find_first_not_of(' ');
+    return first < l.size() && l[first] == '\t' ? line : 0;
+  });
+  return std::max(found, 0);
+}
+
+// A line of a block map (`key:` or `key: value` after the indentation), as a
+// quoted text running past its own line swallows.
+bool LooksLikeKeyLine(std::string_view l) {
+  const size_t first = l.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return false;
+  size_t i = first;
+  if (l.substr(i, 2) == "- ") i = l.find_first_not_of(' ', i + 1);
+  const size_t start = i;
+  while (i < l.size() && (std::isalnum(static_cast<unsigned char>(l[i])) || l[i] == '_' ||
+                          l[i] == '-' || l[i] == '.'))
+    ++i;
+  return i > start && i < l.size() && l[i] == ':' &&
+         (i + 1 == l.size() || l[i + 1] == ' ' || l[i + 1] == '\r');
+}
+
+// Where a quoted scalar is left open: the line of its opening quote, when the
+// quote is never closed or its text runs over a later line that looks like a
+// `key:` (a forgotten closing quote: YAML reads on, and the keys it swallowed
+// would be reported missing further down). 0 when none is. Lexical, like
+// SecondDocumentLine: a quote opens a scalar only where a value starts (line
+// start, after `: `, `- `, `[`, `{`, `,` or `? `); `#` after a space starts a
+// comment; `\"` and `''` escape inside double and single quotes.
+int UnclosedQuoteLine(const std::string& text) {
+  char open = 0;  // the quote being read, 0 outside quotes
+  int open_line = 0;
+  bool swallowed_key = false;
+  const int closed_late = FindLine(text, [&](int line, std::string_view l) {
+    size_t i = 0;
+    if (open) {
+      if (LooksLikeKeyLine(l)) swallowed_key = true;
+    } else {
+      i = l.find_first_not_of(" \t");
+    }
+    char prev = 0;  // the last non-blank character outside quotes on this line
+    for (; i < l.size(); ++i) {
+      const char c = l[i];
+      if (open == '"') {
+        if (c == '\\')
+          ++i;
+        else if (c == '"')
+          open = 0, prev = '"';
+        if (!open && swallowed_key) return open_line;
+        continue;
+      }
+      if (open == '\'') {
+        if (c == '\'' && i + 1 < l.size() && l[i + 1] == '\'')
+          ++i;
+        else if (c == '\'')
+          open = 0, prev = '\'';
+        if (!open && swallowed_key) return open_line;
+        continue;
+      }
+      if (c == '#' && (i == 0 || l[i - 1] == ' ' || l[i - 1] == '\t')) break;
+      if ((c == '"' || c == '\'') &&
+          (prev == 0 || prev == ':' || prev == '-' || prev == '[' || prev == '{' ||
+           prev == ',' || prev == '?')) {
+        open = c, open_line = line, swallowed_key = false;
+        continue;
+      }
+      if (c != ' ' && c != '\t' && c != '\r') prev = c;
+    }
+    return 0;
+  });
+  return closed_late ? closed_late : open ? open_line : 0;
 }
 
 }  // namespace
@@ -118,10 +216,20 @@ YAML::Node LoadYaml(const std::string& text, const std::string& file,
   if (const int second = SecondDocumentLine(text); second > 0)
     throw InputError(file, second, "",
                      "a second YAML document (after ---): a file holds one document");
+  if (const int quote = UnclosedQuoteLine(text); quote > 0)
+    throw InputError(file, quote, "",
+                     syntax_prefix +
+                         "unclosed quote: the quoted text starting on this line runs "
+                         "on over the next keys (close it on its line)");
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(file, LineOf(e.mark, 0), "", syntax_prefix + e.msg);
+    const int line = LineOf(e.mark, 0);
+    if (const int tab = TabIndentLine(text, line); tab > 0)
+      throw InputError(file, tab, "",
+                       syntax_prefix + "tabs are not allowed in YAML (line " +
+                           std::to_string(tab) + "): indent with spaces");
+    throw InputError(file, line, "", syntax_prefix + e.msg);
   } catch (const YAML::Exception& e) {
     throw InputError(file, LineOf(e.mark, 0), "", other_prefix + e.msg);
   }

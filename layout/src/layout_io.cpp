@@ -66,15 +66,12 @@ class Reader {
                    std::initializer_list<const char*> allowed) const {
     for (const auto& [key, value] : obj.items()) {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::string list, closest;
-      size_t best = 3;  // suggest only near misses (<= 2 edits)
-      for (const char* a : allowed) {
-        list += (list.empty() ? "" : ", ") + std::string(a);
-        if (const size_t d = geometry::detail::EditDistance(key, a); d < best)
-          best = d, closest = a;
-      }
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      const char* closest = geometry::detail::ClosestKey(key, allowed);
       Fail(detail::Member(path, key),
-           "unknown key (" + (closest.empty() ? "" : "did you mean " + closest + "? ") +
+           "unknown key (" +
+               (closest ? "did you mean " + std::string(closest) + "? " : "") +
                "expected one of: " + list + ")");
     }
   }
@@ -317,6 +314,16 @@ Layout FromJson(const std::string& text, const std::string& name,
     r.Fail("", "expected a JSON object with \"version\" and \"cameras\" (got " +
                    Got(doc) + ")");
 
+  // Neither marker: some other tool's JSON, not a Vantage layout missing a field.
+  if (!doc.contains("version") && !doc.contains("format"))
+    r.Fail("", std::string("not a Vantage layout file: it has neither \"format\": \"") +
+                   kFormatName + "\" nor \"version\"");
+  // A format other than ours is named before anything else is checked.
+  if (const json* format = r.Optional(doc, "format")) {
+    if (r.String(*format, "format") != kFormatName)
+      r.Fail("format", std::string("not a layout file (got ") + Got(*format) +
+                           ", expected \"" + kFormatName + "\")");
+  }
   // The version first: a newer file gets "unsupported version", not "unknown key".
   Layout layout;
   const int64_t version = r.Integer(r.Required(doc, "", "version"), "version",
@@ -330,11 +337,6 @@ Layout FromJson(const std::string& text, const std::string& name,
                           " to " + std::to_string(Layout::kCurrentVersion)) +
                ")");
   layout.version = static_cast<int>(version);
-  if (const json* format = r.Optional(doc, "format")) {
-    if (r.String(*format, "format") != kFormatName)
-      r.Fail("format", std::string("not a layout file (got ") + Got(*format) +
-                           ", expected \"" + kFormatName + "\")");
-  }
   r.AllowedKeys(doc, "", {"format", "version", "scene", "metadata", "cameras"});
   if (const json* s = r.Optional(doc, "scene")) layout.scene = r.String(*s, "scene");
   if (const json* m = r.Optional(doc, "metadata"))

@@ -330,7 +330,22 @@ Recording LoadRecording(const std::string& dir) {
   rec.dir = dir;
   const std::string index = (fs::path(dir) / "index.jsonl").string();
   std::ifstream in(index, std::ios::binary);
-  if (!in) throw vantage::InputError(index, 0, "file", "cannot open");
+  if (!in) {
+    // Name what is missing: the folder, or the index a recording folder holds.
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      throw vantage::InputError(dir, 0, "",
+                                fs::exists(dir, ec)
+                                    ? "not a recording folder (a file, expected the "
+                                      "folder `vantage simulate --record` writes)"
+                                    : "recording folder not found");
+    throw vantage::InputError(
+        index, 0, "",
+        fs::exists(index, ec)
+            ? "cannot read the recording index"
+            : "recording index not found: the folder holds no index.jsonl, so it is "
+              "not a recording (expected the folder `vantage simulate --record` writes)");
+  }
   std::string text;
   int line_no = 0;
   bool have_header = false;

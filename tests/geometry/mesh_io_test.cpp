@@ -241,7 +241,15 @@ TEST(LoadMesh, UnsupportedExtension) {
 
 TEST(LoadMesh, MalformedFile) {
   const std::string dir = TestDir();
-  ExpectMeshError(Write(dir, "bad.obj", "v 0 0 zero\nf 1 2 3\n"), "cannot read");
+  // A vertex that is not a number, on its line (not a face index out of range).
+  const std::string bad = Write(dir, "bad.obj", "v 0 0 zero\nf 1 2 3\n");
+  ExpectMeshError(bad, "a vertex needs 3 numbers (got v 0 0 zero)");
+  try {
+    LoadMesh(bad);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1);
+  }
+  ExpectMeshError(Write(dir, "garbage.off", "OFF\n3 1 0\n0 0\n"), "cannot read");
   ExpectMeshError(Write(dir, "empty.obj", ""), "");
 }
 

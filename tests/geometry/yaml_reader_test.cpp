@@ -40,6 +40,17 @@ std::string ErrorOf(F&& f) {
   return "no error";
 }
 
+// The message of the InputError that LoadYaml throws on `text` read as
+// "f.yaml" ("": none).
+std::string LoadError(const std::string& text) {
+  try {
+    LoadYaml(text, "f.yaml", "syntax: ", "yaml: ");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // The message of the InputError that checking the keys of `v` throws.
 std::string MapError(const Value& v, std::initializer_list<const char*> allowed,
                      MapStyle style = {}) {
@@ -236,6 +247,15 @@ TEST(YamlReader, UnknownKeySuggestion) {
   const Map top(nested.top, {"a"});
   EXPECT_EQ(MapError(top.Need("a"), {"b", "cool", "color"}),
             "t.yaml:3: a.colr: unknown key (got \"colr\", did you mean \"color\"?)");
+  // A one-letter key is two edits from "id": no silly suggestion, the list.
+  const Doc one("z: 1\n");
+  EXPECT_EQ(MapError(one.top, {"id", "vertices"}),
+            "t.yaml:1: z: unknown key (got \"z\", expected one of: id, vertices)");
+  // One edit is close for any length; a third of the letters for long keys.
+  EXPECT_STREQ(ClosestKey("x", {"id", "y"}), "y");
+  EXPECT_STREQ(ClosestKey("heigth", {"id", "height"}), "height");
+  EXPECT_EQ(ClosestKey("hfov", {"hfov_deg"}), nullptr);  // 4 edits of 8 letters
+  EXPECT_EQ(ClosestKey("ab", {"xy"}), nullptr);
   // Without suggestions (the as-built style) only the list is given.
   EXPECT_EQ(MapError(top.Need("a"), {"b", "color"}, MapStyle{.suggest_key = false}),
             "t.yaml:3: a.colr: unknown key (expected one of: b, color)");
@@ -296,25 +316,52 @@ TEST(YamlReader, Helpers) {
 // NUL byte (yaml-cpp 0.7 looped forever on a fuzzed scene with one), a second
 // document after `---` (silently ignored), and `!!str 57` is text.
 TEST(YamlReader, RefusesNulBytesAndSecondDocuments) {
-  auto error_of = [](const std::string& text) -> std::string {
-    try {
-      LoadYaml(text, "f.yaml", "syntax: ", "yaml: ");
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  };
   const char with_nul[] = "a: 1\n# bl\0ck\nb: 2\n";
-  EXPECT_EQ(error_of(std::string(with_nul, sizeof with_nul - 1)),
+  EXPECT_EQ(LoadError(std::string(with_nul, sizeof with_nul - 1)),
             "f.yaml:2: contains a NUL byte: not a text file");
-  EXPECT_EQ(error_of("a: 1\n---\nb: 2\n"),
+  EXPECT_EQ(LoadError("a: 1\n---\nb: 2\n"),
             "f.yaml:2: a second YAML document (after ---): a file holds one document");
-  EXPECT_EQ(error_of("---\na: 1\n"), "");  // a leading marker is one document
+  EXPECT_EQ(LoadError("---\na: 1\n"), "");  // a leading marker is one document
   // Found by fuzzing: YAML::LoadAll never returned on this one.
-  EXPECT_EQ(error_of("v 1\n---\n,ersio"),
+  EXPECT_EQ(LoadError("v 1\n---\n,ersio"),
             "f.yaml:2: a second YAML document (after ---): a file holds one document");
   const Doc doc("n: !!str 57\n");
   EXPECT_THROW(Map(doc.top, {"n"}).Need("n").Number(), InputError);
+}
+
+// A tab in the indentation makes yaml-cpp say "illegal map value" or the like:
+// the message names the tab and its line instead.
+TEST(YamlReader, TabIndentationIsNamed) {
+  EXPECT_EQ(
+      LoadError("camera:\n  hfov_deg: 60\n\tvfov_deg: 40\n"),
+      "f.yaml:3: syntax: tabs are not allowed in YAML (line 3): indent with spaces");
+  EXPECT_EQ(
+      LoadError("a:\n\tb: 1\n"),
+      "f.yaml:2: syntax: tabs are not allowed in YAML (line 2): indent with spaces");
+  // A tab after the indentation is legal YAML and stays accepted.
+  EXPECT_EQ(LoadError("a:\t1\nb: [1,\t2]\n"), "");
+  // A syntax error without a tab keeps yaml-cpp's own words.
+  EXPECT_EQ(LoadError("a: 1\n  b: 2\n").find("tabs"), std::string::npos);
+}
+
+// A forgotten closing quote: YAML reads the following keys into the text, and
+// the error came as a missing key further down. It is reported at the quote.
+TEST(YamlReader, UnclosedQuoteIsReportedAtItsLine) {
+  const std::string expected =
+      "syntax: unclosed quote: the quoted text starting on this line runs on over "
+      "the next keys (close it on its line)";
+  EXPECT_EQ(LoadError("version: 1\nname: \"unclosed\nrails: []\n"),
+            "f.yaml:2: " + expected);
+  EXPECT_EQ(LoadError("a:\n  - 'x\n  - b: 1\nc: 'y'\n"), "f.yaml:2: " + expected);
+  // Closed further down after swallowing a key line: still the opening line.
+  EXPECT_EQ(LoadError("a: \"one\nb: two\"\n"), "f.yaml:1: " + expected);
+  // Legal quoting stays accepted: escapes, quotes inside plain text and
+  // comments, a quoted text folded over lines that are not keys.
+  EXPECT_EQ(LoadError("a: \"say \\\"hi\\\"\"\nb: 'it''s'\nc: it's \"x\n"), "");
+  EXPECT_EQ(LoadError("a: 1  # don't \"quote\nb: [\"x\", 'y']\n"), "");
+  EXPECT_EQ(LoadError("a: \"one\n  two\"\nb: 1\n"), "");
+  const Doc doc("a: \"one\n  two\"\n");
+  EXPECT_EQ(Map(doc.top, {"a"}).Need("a").String(), "one two");
 }
 
 }  // namespace

@@ -368,6 +368,26 @@ TEST(LayoutIo, UnsupportedVersionAndFormat) {
   e = ErrorOf(Replace(kGood, "\"vantage-layout\"", "\"vantage-scene\""));
   EXPECT_EQ(e.field(), "format");
   EXPECT_EQ(e.line(), 2);
+  // A wrong format is named before a missing version.
+  e = ErrorOf(Replace(Replace(kGood, "  \"version\": 1,\n", ""), "\"vantage-layout\"",
+                      "\"other\""));
+  EXPECT_EQ(e.field(), "format");
+  EXPECT_EQ(e.problem(),
+            "not a layout file (got \"other\", a string, expected \"vantage-layout\")");
+}
+
+// Neither `format` nor `version`: another tool's JSON, said as such rather
+// than "missing required field".
+TEST(LayoutIo, NeitherFormatNorVersionIsNotAVantageLayout) {
+  const InputError e = ErrorOf(R"({
+  "cameras": [{"id": "a", "position": [0, 0, 2]}]
+})");
+  EXPECT_EQ(e.file(), "bad.json");
+  EXPECT_EQ(e.line(), 1);
+  EXPECT_EQ(e.field(), "");
+  EXPECT_EQ(std::string(e.what()),
+            "bad.json:1: not a Vantage layout file: it has neither \"format\": "
+            "\"vantage-layout\" nor \"version\"");
 }
 
 TEST(LayoutIo, MetadataIsChecked) {

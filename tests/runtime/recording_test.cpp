@@ -229,8 +229,21 @@ TEST_F(RecordingTest, BadIndexLinesGiveFileAndLine) {
   DepthImage small(2, 3, 1.0f);
   { std::ofstream(dir + "/cam-0/000002.pgm", std::ios::binary) << EncodeDepthPgm(small); }
   EXPECT_THAT(LoadError(dir), StartsWith(index + ":5: file: cam-0/000002.pgm"));
-  // No index at all.
-  EXPECT_THAT(LoadError((root_ / "missing").string()), HasSubstr("index.jsonl"));
+  // No folder, a file instead of a folder, a folder without an index: each
+  // named, with the path that is missing.
+  const std::string missing = (root_ / "missing").string();
+  EXPECT_EQ(LoadError(missing), missing + ": recording folder not found");
+  EXPECT_EQ(LoadError(index), index +
+                                  ": not a recording folder (a file, expected the "
+                                  "folder `vantage simulate --record` writes)");
+  fs::remove(index);
+  EXPECT_EQ(LoadError(dir), index +
+                                ": recording index not found: the folder holds no "
+                                "index.jsonl, so it is not a recording (expected the "
+                                "folder `vantage simulate --record` writes)");
+  // An empty index: its first line is where the header is missing.
+  WriteLines(index, {});
+  EXPECT_EQ(LoadError(dir), index + ":1: format: missing header line");
 }
 
 TEST_F(RecordingTest, RecordedSensorReplaysOneCameraInOrder) {

@@ -46,6 +46,12 @@ std::string Describe(const YAML::Node& n);
 // Levenshtein distance (insertions, deletions, substitutions).
 size_t EditDistance(const std::string& a, const std::string& b);
 
+// The allowed key closest to `name` when it is close enough to suggest (at most
+// max(1, longer length / 3) edits: "colr" -> "color", but "z" is not "id"), else
+// nullptr. The first of equally close keys wins.
+const char* ClosestKey(const std::string& name,
+                       std::initializer_list<const char*> allowed);
+
 // The document in `text`. Throws InputError(file, line or 0, "", prefix + yaml-cpp's
 // message): `syntax_prefix` for parser errors, `other_prefix` for any other.
 YAML::Node LoadYaml(const std::string& text, const std::string& file,
