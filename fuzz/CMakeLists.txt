@@ -8,6 +8,7 @@ add_library(vantage_fuzz_parsers STATIC
   ${_root}/geometry/src/errors.cpp
   ${_root}/geometry/src/format.cpp
   ${_root}/geometry/src/limits.cpp
+  ${_root}/geometry/src/mesh_decimate.cpp
   ${_root}/geometry/src/mesh_io.cpp
   ${_root}/geometry/src/pinhole.cpp
   ${_root}/geometry/src/pose.cpp

@@ -3,6 +3,7 @@ vantage_module(geometry SOURCES
   src/errors.cpp
   src/format.cpp
   src/limits.cpp
+  src/mesh_decimate.cpp
   src/mesh_io.cpp
   src/pinhole.cpp
   src/pose.cpp
@@ -16,6 +17,7 @@ vantage_module(geometry SOURCES
 # yaml-cpp is public: the detail header vantage/geometry/detail/yaml_reader.hpp
 # (the YAML reader shared with layout's as-built files) exposes YAML::Node.
 target_link_libraries(vantage_geometry PUBLIC Eigen3::Eigen yaml-cpp)
-# CGAL (mesh I/O, polygon checks; only src/mesh_io.cpp includes it) is an
+# CGAL (mesh I/O, polygon checks, decimation; only src/mesh_io.cpp and
+# src/mesh_decimate.cpp include it) is an
 # implementation detail.
 target_link_libraries(vantage_geometry PRIVATE CGAL::CGAL)

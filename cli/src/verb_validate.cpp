@@ -1,6 +1,7 @@
 // `vantage validate SCENE`: loads and checks a scene alone and prints what it
 // contains.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -47,6 +48,23 @@ std::string DescribeHeights(const geometry::Rail& rail) {
                         : Format("heights %.3f - %.3f m", lo, hi);
 }
 
+// One room mesh: its triangles (before and after decimation) and bounds, m.
+void PrintMesh(const geometry::Room& room, size_t i) {
+  const geometry::TriangleMesh& mesh = room.meshes[i];
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = -lo;
+  for (const Eigen::Vector3f& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  std::cout << "  mesh " << mesh.name << ": ";
+  if (i < room.mesh_files.size() &&
+      room.mesh_files[i].file_triangles != mesh.num_triangles())
+    std::cout << room.mesh_files[i].file_triangles << " triangles decimated to "
+              << mesh.num_triangles()
+              << Format(" (deviation %.4f m)", room.mesh_files[i].deviation_m);
+  else
+    std::cout << Plural(mesh.num_triangles(), "triangle", "triangles");
+  std::cout << Format(", bounds [%.3f, %.3f, %.3f] - [%.3f, %.3f, %.3f] m\n", lo.x(),
+                      lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
+}
+
 void PrintSummary(const geometry::Scene& scene, const coverage::RoiSamples& roi) {
   std::cout << "scene         " << scene.source_path
             << (scene.name.empty() ? "" : " (" + scene.name + ")") << "\n";
@@ -58,6 +76,7 @@ void PrintSummary(const geometry::Scene& scene, const coverage::RoiSamples& roi)
               << Plural(room.prisms.size(), "prism", "prisms") << ", "
               << Plural(room.meshes.size(), "mesh", "meshes") << " ("
               << room.Triangulate().num_triangles() << " triangles)\n";
+    for (size_t i = 0; i < room.meshes.size(); ++i) PrintMesh(room, i);
   }
   std::cout << "rails         " << scene.rails.size() << "\n";
   for (const auto& rail : scene.rails) {

@@ -1,7 +1,7 @@
 #pragma once
-// Private helpers implemented in mesh_io.cpp, the one file that includes CGAL
-// (CGAL headers compile slowly; keeping them in one translation unit keeps the
-// rest of the module fast to build).
+// Private helpers implemented in mesh_io.cpp, which with mesh_decimate.cpp is
+// the only file that includes CGAL (CGAL headers compile slowly; keeping them in
+// two translation units keeps the rest of the module fast to build).
 
 #include <Eigen/Core>
 #include <vector>

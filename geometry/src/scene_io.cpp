@@ -30,6 +30,9 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kFormatVersion = 1;
+// Default triangle budget of a room mesh (`max_triangles`): larger scans are
+// decimated, which keeps the ray-casting BVH and the exports small.
+constexpr size_t kDefaultMaxMeshTriangles = 200000;
 
 using detail::Map;
 using detail::Num;
@@ -130,7 +133,8 @@ Room ParseRoom(const Value& v) {
   }
   if (auto meshes = m.Get("meshes")) {
     for (const Value& item : meshes->List()) {
-      const Map mm(item, {"name", "file", "scale", "translate", "yaw_deg"});
+      const Map mm(item, {"name", "file", "up", "unit", "scale", "translate", "yaw_deg",
+                          "max_triangles"});
       const Value file = mm.Need("file");
       const std::string path = ExistingFile(file);
       TriangleMesh mesh;
@@ -138,6 +142,20 @@ Room ParseRoom(const Value& v) {
         mesh = LoadMesh(path);
       } catch (const InputError& e) {
         file.Fail(e.what());
+      }
+      // Scans come y-up and in millimetres as often as z-up in metres: the file's
+      // axes and unit are stated, and converted first (a y-up file's -z is +y).
+      double unit = 1.0;  // metres per file unit
+      if (auto u = mm.Get("unit")) {
+        const std::string name = u->OneOf({"m", "cm", "mm"});
+        unit = name == "cm" ? 0.01 : name == "mm" ? 0.001 : 1.0;
+      }
+      const bool y_up = mm.Has("up") && mm.Need("up").OneOf({"z", "y"}) == "y";
+      size_t max_triangles = kDefaultMaxMeshTriangles;
+      if (auto t = mm.Get("max_triangles")) {
+        const long long n = t->Integer();
+        if (n < 4) t->FailGot("must be >= 4");
+        max_triangles = static_cast<size_t>(n);
       }
       Eigen::Vector3d scale = Eigen::Vector3d::Ones();
       if (auto s = mm.Get("scale")) {
@@ -154,10 +172,21 @@ Room ParseRoom(const Value& v) {
       if (auto y = mm.Get("yaw_deg")) yaw = DegToRad(y->Number());
       const Eigen::Matrix3d r =
           Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      for (auto& p : mesh.vertices)
-        p = (r * p.cast<double>().cwiseProduct(scale) + translate).cast<float>();
+      for (auto& p : mesh.vertices) {
+        Eigen::Vector3d q = unit * p.cast<double>();
+        if (y_up) q = Eigen::Vector3d(q.x(), -q.z(), q.y());
+        p = (r * q.cwiseProduct(scale) + translate).cast<float>();
+      }
+      MeshFileInfo info{.file_triangles = mesh.num_triangles()};
+      mesh.name = path;
+      try {
+        info.deviation_m = DecimateMesh(mesh, max_triangles);
+      } catch (const InputError& e) {
+        file.Fail(e.problem() + " (max_triangles " + std::to_string(max_triangles) + ")");
+      }
       mesh.name = mm.Has("name") ? mm.Need("name").String() : file.String();
       room.meshes.push_back(std::move(mesh));
+      room.mesh_files.push_back(info);
     }
   }
   return room;
@@ -391,54 +420,123 @@ void CheckOctomapHeader(const Value& file, const std::string& path, bool binary)
               Quoted(first) + ")");
 }
 
-// Grid cells per axis of the shapes' bounding box (what SampleRoi walks);
-// zero when the ROI has no boxes or polygons (an OctoMap only).
-Eigen::Vector3d GridCells(const RoiSpec& roi) {
-  if (roi.boxes.empty() && roi.polygons.empty()) return Eigen::Vector3d::Zero();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
-  for (const RoiBox& b : roi.boxes) {
-    lo = lo.cwiseMin(b.min);
-    hi = hi.cwiseMax(b.max);
-  }
-  for (const RoiPolygon& poly : roi.polygons) {
-    for (const Eigen::Vector2d& xy : poly.xy) {
-      lo.head<2>() = lo.head<2>().cwiseMin(xy);
-      hi.head<2>() = hi.head<2>().cwiseMax(xy);
-    }
-    lo.z() = std::min(lo.z(), poly.z_min);
-    hi.z() = std::max(hi.z(), poly.z_max);
-  }
+// Grid cells per axis of the box lo..hi at `step` (what SampleRoi walks).
+Eigen::Vector3d GridCells(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                          double step) {
   Eigen::Vector3d cells;
-  for (int a = 0; a < 3; ++a)
-    cells[a] = std::floor((hi[a] - lo[a]) / roi.step_m + 1e-9) + 1.0;
+  for (int a = 0; a < 3; ++a) cells[a] = std::floor((hi[a] - lo[a]) / step + 1e-9) + 1.0;
   return cells;
 }
 
-// Refuses, at `step`, a grid with more points than the memory budget holds at
-// kRoiPointBytes each.
-void CheckRoiSize(const RoiSpec& roi, const Value& step) {
-  const Eigen::Vector3d cells = GridCells(roi);
+// One ROI shape's extent and the field to blame when it makes the grid too big
+// (the box corner or polygon vertex farthest from the origin).
+struct ShapeExtent {
+  Eigen::Vector3d lo, hi;
+  Value field;
+};
+
+void Widen(const ShapeExtent& e, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  lo = lo.cwiseMin(e.lo);
+  hi = hi.cwiseMax(e.hi);
+}
+
+// Grid cells per axis of the shapes' bounding box; zero without shapes (an
+// OctoMap-only ROI).
+Eigen::Vector3d GridCells(const std::vector<ShapeExtent>& shapes, double step) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (const ShapeExtent& e : shapes) Widen(e, lo, hi);
+  if (!(lo.array() <= hi.array()).all()) return Eigen::Vector3d::Zero();
+  return GridCells(lo, hi, step);
+}
+
+// The bounding box of a ROI polygon's prism.
+ShapeExtent PolygonExtent(const RoiPolygon& poly, Value field) {
+  ShapeExtent e{Eigen::Vector3d::Constant(INFINITY), Eigen::Vector3d::Constant(-INFINITY),
+                std::move(field)};
+  for (const Eigen::Vector2d& xy : poly.xy) {
+    e.lo.head<2>() = e.lo.head<2>().cwiseMin(xy);
+    e.hi.head<2>() = e.hi.head<2>().cwiseMax(xy);
+  }
+  e.lo.z() = poly.z_min, e.hi.z() = poly.z_max;
+  return e;
+}
+
+Eigen::Vector3d GridCells(const RoiSpec& roi, const Value& where) {
+  std::vector<ShapeExtent> shapes;
+  for (const RoiBox& b : roi.boxes) shapes.push_back({b.min, b.max, where});
+  for (const RoiPolygon& poly : roi.polygons)
+    shapes.push_back(PolygonExtent(poly, where));
+  return GridCells(shapes, roi.step_m);
+}
+
+// `[1, 2, 3]` of a list of numbers (checked before).
+std::string NumberList(const YAML::Node& list) {
+  std::string out;
+  for (const YAML::Node& n : list)
+    out.append(out.empty() ? "[" : ", ").append(Num(n.as<double>()));
+  return out + "]";
+}
+
+// The corner or vertex of `candidates` farthest from the origin (largest |x|).
+Value Farthest(const std::vector<Value>& candidates) {
+  size_t best = 0;
+  double far = -1.0;
+  for (size_t i = 0; i < candidates.size(); ++i)
+    for (const YAML::Node& n : candidates[i].node())
+      if (const double a = std::abs(n.as<double>()); a > far) far = a, best = i;
+  return candidates[best];
+}
+
+// The step a room-sized ROI is sampled at (the paper's): a grid that is too big
+// even at this step is too big because of a shape's extent, not the step.
+constexpr double kRoomStepM = 0.1;
+
+// Refuses a grid with more points than the memory budget holds at kRoiPointBytes
+// each: at `step` when a coarser step (kRoomStepM) would fit, else at the shape
+// whose extent is at fault (the one reaching farthest from the origin), at its
+// farthest corner.
+void CheckRoiSize(const std::vector<ShapeExtent>& shapes, double step_m,
+                  const Value& step) {
+  const Eigen::Vector3d cells = GridCells(shapes, step_m);
   const double points = cells.prod();
   const size_t limit = BudgetCount(kRoiPointBytes);
-  if (points > static_cast<double>(limit))
-    step.Fail("the ROI grid would have " + Num(points) + " points (" + Num(cells.x()) +
-              " x " + Num(cells.y()) + " x " + Num(cells.z()) + "), over the limit of " +
-              std::to_string(limit) + " for the memory budget " +
-              FormatBytes(static_cast<double>(MemoryBudgetBytes())) + " at " +
-              std::to_string(kRoiPointBytes) + " B per point (got step " +
-              Num(roi.step_m) + " m): use a coarser step");
+  if (points <= static_cast<double>(limit)) return;
+  const std::string size =
+      "the ROI grid would have " + Num(points) + " points (" + Num(cells.x()) + " x " +
+      Num(cells.y()) + " x " + Num(cells.z()) + " at step " + Num(step_m) +
+      " m), over the limit of " + std::to_string(limit) + " for the memory budget " +
+      FormatBytes(static_cast<double>(MemoryBudgetBytes())) + " at " +
+      std::to_string(kRoiPointBytes) + " B per point";
+  if (GridCells(shapes, std::max(step_m, kRoomStepM)).prod() <=
+      static_cast<double>(limit))
+    step.Fail(size + " (got step " + Num(step_m) + " m): use a coarser step");
+  // Rooms lie near the origin: the shape reaching farthest from it is the odd one.
+  size_t culprit = 0;
+  double farthest = -1.0;
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    const double reach =
+        std::max(shapes[i].lo.cwiseAbs().maxCoeff(), shapes[i].hi.cwiseAbs().maxCoeff());
+    if (reach > farthest) farthest = reach, culprit = i;
+  }
+  const ShapeExtent& e = shapes[culprit];
+  const Eigen::Vector3d span = e.hi - e.lo;
+  e.field.Fail(size + "; this shape spans " + Num(span.x()) + " x " + Num(span.y()) +
+               " x " + Num(span.z()) + " m (got " + NumberList(e.field.node()) +
+               "): the ROI is far larger than a room");
 }
 
 RoiSpec ParseRoi(const Value& v) {
   const Map m(v, {"step", "boxes", "polygons", "exclude", "octomap"});
   RoiSpec roi;
   roi.step_m = m.Need("step").Positive();
+  std::vector<ShapeExtent> extents;
   if (auto boxes = m.Get("boxes")) {
     for (const Value& b : boxes->List()) {
       const Map bm(b, {"min", "max"});
       RoiBox box;
       box.min = bm.Need("min").Vec3();
       const Value max = bm.Need("max");
+      extents.push_back({box.min, max.Vec3(), Farthest({bm.Need("min"), max})});
       box.max = max.Vec3();
       for (int c = 0; c < 3; ++c)
         if (box.max[c] < box.min[c])
@@ -453,6 +551,7 @@ RoiSpec ParseRoi(const Value& v) {
       RoiPolygon poly;
       poly.xy = ParsePolygon(pm.Need("xy"));
       std::tie(poly.z_min, poly.z_max) = pm.Need("z").Range(/*strict=*/false);
+      extents.push_back(PolygonExtent(poly, Farthest(pm.Need("xy").List())));
       roi.polygons.push_back(std::move(poly));
     }
   }
@@ -478,7 +577,7 @@ RoiSpec ParseRoi(const Value& v) {
   }
   if (roi.boxes.empty() && roi.polygons.empty() && !roi.octomap_file)
     v.Fail("empty region of interest: give at least one of boxes, polygons or octomap");
-  CheckRoiSize(roi, m.Need("step"));
+  CheckRoiSize(extents, roi.step_m, m.Need("step"));
   return roi;
 }
 
@@ -500,7 +599,7 @@ Requirements ParseRequirements(const Value& v, const RoiSpec& roi) {
       const double step_deg = s->NumberIn(0.0, 180.0, true, " deg");
       r.face.direction_step_rad = DegToRad(step_deg);
       // Face elements: (at most) every grid column x every direction.
-      const Eigen::Vector3d cells = GridCells(roi);
+      const Eigen::Vector3d cells = GridCells(roi, *s);
       const double elements = std::ceil(360.0 / step_deg) * cells.x() * cells.y();
       const size_t limit = BudgetCount(kFaceElementBytes);
       if (elements > static_cast<double>(limit))

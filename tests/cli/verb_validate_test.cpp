@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 
 #include "cli_runner.hpp"
 
@@ -58,6 +59,43 @@ TEST(Validate, BadSceneExitsTwoWithFileAndLine) {
   const CliResult missing = RunVantage({"validate", dir / "none.yaml"}, dir);
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, StartsWith(dir / "none.yaml"));
+}
+
+// Each room mesh with its triangles (before and after decimation) and its
+// bounds in metres, after the stated up axis and unit.
+TEST(Validate, ReportsEachMeshTrianglesAndBounds) {
+  const TempDir dir("vantage_cli_validate_mesh");
+  // One triangle, y-up millimetres: world (0,0,0), (1,0,0), (0,0.5,2) m.
+  WriteFile(dir / "tri.obj", "v 0 0 0\nv 1000 0 0\nv 0 2000 -500\nf 1 2 3\n");
+  // A 20 x 20 bumpy patch (800 triangles) over [0, 2] x [0, 2] m, budget 100.
+  std::string grid;
+  for (int j = 0; j <= 20; ++j)
+    for (int i = 0; i <= 20; ++i)
+      grid += "v " + std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " " +
+              std::to_string(1.0 + 0.05 * ((i * 7 + j * 3) % 5)) + "\n";
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) {
+      const int a = 1 + j * 21 + i;
+      grid += "f " + std::to_string(a) + " " + std::to_string(a + 1) + " " +
+              std::to_string(a + 22) + " " + std::to_string(a + 21) + "\n";
+    }
+  WriteFile(dir / "grid.obj", grid);
+  WriteFile(
+      dir / "scene.yaml",
+      Replace(PillarSceneText(), "room:\n",
+              "room:\n  meshes:\n    - {name: tri, file: tri.obj, up: y, unit: mm}\n"
+              "    - {name: grid, file: grid.obj, max_triangles: 100}\n"));
+  const CliResult r = RunVantage({"validate", dir / "scene.yaml"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("  mesh tri: 1 triangle, bounds [0.000, 0.000, 0.000] - "
+                               "[1.000, 0.500, 2.000] m\n"));
+  EXPECT_THAT(r.out, HasSubstr("  mesh grid: 800 triangles decimated to "));
+  const size_t at = r.out.find("  mesh grid: 800 triangles decimated to ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const int kept = std::stoi(r.out.substr(at + 40));
+  EXPECT_LE(kept, 100);
+  EXPECT_GT(kept, 10);
+  EXPECT_THAT(r.out.substr(at), HasSubstr("(deviation 0."));
 }
 
 }  // namespace

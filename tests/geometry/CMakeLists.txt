@@ -1,6 +1,7 @@
 vantage_test(geometry_tests
   SOURCES
     camera_model_test.cpp
+    mesh_decimate_test.cpp
     mesh_io_test.cpp
     pinhole_test.cpp
     pose_test.cpp

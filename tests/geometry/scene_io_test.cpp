@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -732,8 +733,8 @@ TEST(SceneErrors, RoiGridBeyondTheMemoryBudgetIsRefusedAtTheStep) {
   SetMemoryBudgetBytes(size_t{64} << 20);  // 524 288 points at 128 B
   const std::string text = Replace(kBase, "step: 0.1", "step: 0.01");
   ExpectError(text, "roi.step", LineOf(text, "step: 0.01"),
-              "the ROI grid would have 1.82259e+07 points (401 x 301 x 151), over the "
-              "limit of 524288 for the memory budget 64.0 MiB");
+              "the ROI grid would have 1.82259e+07 points (401 x 301 x 151 at step "
+              "0.01 m), over the limit of 524288 for the memory budget 64.0 MiB");
   EXPECT_NO_THROW(ParseScene(kBase, "t.yaml"));  // 41 x 31 x 16 points fit
   const std::string face =
       std::string(kBase) + "requirements:\n  face:\n    direction_step_deg: 1e-6\n";
@@ -742,6 +743,130 @@ TEST(SceneErrors, RoiGridBeyondTheMemoryBudgetIsRefusedAtTheStep) {
               "face elements (3.6e+08 directions x 1271 columns), over the limit of "
               "2097152");
   SetMemoryBudgetBytes(DefaultMemoryBudgetBytes());
+}
+
+// A grid too big even at the paper's 0.1 m step is the fault of a shape's
+// extent: the error names the corner (or vertex) that spans it, on its line.
+TEST(SceneErrors, RoiGridTooBigBecauseOfAShapeBlamesItsCorner) {
+  SetMemoryBudgetBytes(size_t{64} << 20);  // 524 288 points at 128 B
+  // A second box 9 km away: without it the grid fits.
+  const std::string far = Replace(kBase, "    - {min: [0, 0, 0.5], max: [4, 3, 2]}\n",
+                                  "    - {min: [0, 0, 0.5], max: [4, 3, 2]}\n    - {min: "
+                                  "[9000, 0, 0.5], max: [9001, 1, "
+                                  "2]}\n");
+  ExpectError(far, "roi.boxes[1].max", LineOf(far, "9000"),
+              "the ROI grid would have 4.46455e+07 points (90011 x 31 x 16 at step 0.1 "
+              "m), over the limit of 524288 for the memory budget 64.0 MiB at 128 B per "
+              "point; this shape spans 1 x 1 x 1.5 m (got [9001, 1, 2]): the ROI is far "
+              "larger than a room");
+  // One box whose corner is far out: the corner, not the step.
+  ExpectErrorAt(
+      "max: [4, 3, 2]", "max: [4, 3, 2]}\n    - {min: [-5000, 0, 0], max: [0, 1, 1]",
+      "roi.boxes[1].min", "this shape spans 5000 x 1 x 1 m (got [-5000, 0, 0])", "-5000");
+  // A polygon vertex far out is blamed at the vertex.
+  const std::string poly = std::string(kBase) +
+                           "  polygons:\n    - xy: [[0, 0], [1, 0], [8000, 1]]\n"
+                           "      z: [0.5, 1]\n";
+  ExpectError(poly, "roi.polygons[0].xy[2]", LineOf(poly, "[[0, 0], [1, 0]"),
+              "this shape spans 8000 x 1 x 0.5 m (got [8000, 1])");
+  SetMemoryBudgetBytes(DefaultMemoryBudgetBytes());
+}
+
+// --- Scan meshes: up axis, unit, triangle budget ---------------------------
+
+// kBase with `room: {meshes: [<entry>]}`.
+std::string WithMesh(const std::string& entry) {
+  return Replace(kBase, "camera:", "room:\n  meshes:\n    - " + entry + "\ncamera:");
+}
+
+// An OBJ of a bumpy 2 x 1.5 m patch at z 0.5-0.7 m, `n` x `n` cells, written
+// z-up in metres or y-up in millimetres (the same surface).
+std::string PatchObj(int n, bool y_up_mm) {
+  std::string obj;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double x = 0.3 + 2.0 * i / n, y = 0.2 + 1.5 * j / n;
+      const double z = 0.6 + 0.1 * std::sin(3 * x) * std::cos(4 * y);
+      char line[96];
+      if (y_up_mm)
+        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", 1000 * x, 1000 * z,
+                      -1000 * y);
+      else
+        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", x, y, z);
+      obj += line;
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = 1 + j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      obj += "f " + std::to_string(a) + " " + std::to_string(b) + " " +
+             std::to_string(c) + " " + std::to_string(d) + "\n";
+    }
+  return obj;
+}
+
+TEST(ParseScene, YUpMillimetreMeshEqualsTheZUpMetreOne) {
+  const std::string dir = TestDir();
+  WriteFile(dir + "/zup.obj", PatchObj(8, false));
+  WriteFile(dir + "/yup.obj", PatchObj(8, true));
+  const Scene z = ParseScene(WithMesh("{file: zup.obj}"), "t.yaml", dir);
+  const Scene y = ParseScene(WithMesh("{file: yup.obj, up: y, unit: mm}"), "t.yaml", dir);
+  const TriangleMesh& a = z.room.meshes[0];
+  const TriangleMesh& b = y.room.meshes[0];
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  ASSERT_EQ(a.triangles, b.triangles);
+  for (size_t i = 0; i < a.vertices.size(); ++i)
+    EXPECT_LT((a.vertices[i] - b.vertices[i]).norm(), 1e-6f)
+        << i << ": " << a.vertices[i].transpose() << " vs " << b.vertices[i].transpose();
+  // Centimetres, and the placement after the conversion (world frame, metres).
+  WriteFile(dir + "/cm.obj", "v 0 0 0\nv 100 0 0\nv 0 0 50\nf 1 2 3\n");
+  const Scene cm = ParseScene(
+      WithMesh("{file: cm.obj, up: y, unit: cm, translate: [1, 2, 3]}"), "t.yaml", dir);
+  const auto& v = cm.room.meshes[0].vertices;
+  EXPECT_EQ(v[1], Eigen::Vector3f(2, 2, 3));
+  EXPECT_EQ(v[2], Eigen::Vector3f(1, 1.5, 3));  // file +z is world -y
+  ASSERT_EQ(cm.room.mesh_files.size(), 1u);
+  EXPECT_EQ(cm.room.mesh_files[0].file_triangles, 1u);
+  EXPECT_EQ(cm.room.mesh_files[0].deviation_m, 0.0);
+}
+
+TEST(ParseScene, HugeMeshIsDecimatedToItsBudget) {
+  const std::string dir = TestDir();
+  WriteFile(dir + "/scan.obj", PatchObj(60, true));  // 7 200 triangles
+  const Scene s = ParseScene(
+      WithMesh("{file: scan.obj, up: y, unit: mm, max_triangles: 500}"), "t.yaml", dir);
+  const TriangleMesh& m = s.room.meshes[0];
+  EXPECT_LE(m.num_triangles(), 500u);
+  ASSERT_EQ(s.room.mesh_files.size(), 1u);
+  EXPECT_EQ(s.room.mesh_files[0].file_triangles, 7200u);
+  EXPECT_GT(s.room.mesh_files[0].deviation_m, 0.0);
+  EXPECT_LT(s.room.mesh_files[0].deviation_m, 0.02);
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = -lo;
+  for (const auto& p : m.vertices) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  EXPECT_LT((lo - Eigen::Vector3f(0.3f, 0.2f, lo.z())).norm(), 0.01f) << lo.transpose();
+  EXPECT_LT((hi - Eigen::Vector3f(2.3f, 1.7f, hi.z())).norm(), 0.01f) << hi.transpose();
+  EXPECT_GT(lo.z(), 0.49f);
+  EXPECT_LT(hi.z(), 0.71f);
+  // Under the default budget (200 000) the same file is kept whole.
+  const Scene whole = ParseScene(WithMesh("{file: scan.obj}"), "t.yaml", dir);
+  EXPECT_EQ(whole.room.meshes[0].num_triangles(), 7200u);
+}
+
+TEST(SceneErrors, MeshUpUnitAndBudgetKeys) {
+  const std::string dir = TestDir();
+  WriteFile(dir + "/m.obj", PatchObj(2, false));
+  auto expect = [&](const std::string& entry, const std::string& field,
+                    const std::string& part) {
+    const std::string text = WithMesh(entry);
+    ExpectError(text, field, LineOf(text, "    - {file"), part, dir);
+  };
+  expect("{file: m.obj, up: x}", "room.meshes[0].up", "expected one of: z, y (got x)");
+  expect("{file: m.obj, unit: inch}", "room.meshes[0].unit",
+         "expected one of: m, cm, mm (got inch)");
+  expect("{file: m.obj, max_triangles: 3}", "room.meshes[0].max_triangles",
+         "must be >= 4 (got 3)");
+  expect("{file: m.obj, max_triangles: 1.5}", "room.meshes[0].max_triangles",
+         "expected an integer");
+  expect("{file: m.obj, upp: y}", "room.meshes[0].upp", "did you mean \"up\"");
 }
 
 }  // namespace vantage::geometry

@@ -42,10 +42,17 @@ TriangleMesh Triangulate(const Box& box);
 // Ear-clipped caps plus side quads; precondition: simple polygon, >= 3 vertices.
 TriangleMesh Triangulate(const ExtrudedPolygon& prism);
 
+// How a mesh file became its Room::meshes entry (for reports).
+struct MeshFileInfo {
+  size_t file_triangles = 0;  // triangles read (faces split into triangles)
+  double deviation_m = 0.0;   // decimation's deviation (DecimateMesh); 0: not decimated
+};
+
 struct Room {
   std::vector<Box> boxes;
   std::vector<ExtrudedPolygon> prisms;
-  std::vector<TriangleMesh> meshes;  // loaded from files (OBJ/PLY/OFF/STL)
+  std::vector<TriangleMesh> meshes;      // loaded from files (OBJ/PLY/OFF/STL)
+  std::vector<MeshFileInfo> mesh_files;  // one per mesh, same order
 
   bool empty() const { return boxes.empty() && prisms.empty() && meshes.empty(); }
   // Everything as one triangle soup (for Embree and the naive reference).

@@ -1,6 +1,7 @@
 #pragma once
 // Scene file (YAML) loading and validation; format in docs/scene-format.md.
 
+#include <cstddef>
 #include <string>
 
 #include "vantage/geometry/scene.hpp"
@@ -20,5 +21,12 @@ Scene ParseScene(const std::string& yaml_text, const std::string& name_for_messa
 // Triangle mesh from OBJ/PLY/OFF/STL (CGAL). Throws InputError when the file is
 // missing, unreadable or degenerate (no triangles, zero-area only, NaN).
 TriangleMesh LoadMesh(const std::string& path);
+
+// Decimates `mesh` in place to at most `max_triangles` triangles (CGAL edge
+// collapse, Lindstrom-Turk cost and placement) and returns the deviation: the
+// largest distance from a vertex of the input to the decimated surface, in the
+// mesh's units. Returns 0 and leaves the mesh as it is when it fits. Throws
+// InputError (file `mesh.name`) when the mesh cannot be brought under the budget.
+double DecimateMesh(TriangleMesh& mesh, size_t max_triangles);
 
 }  // namespace vantage::geometry
