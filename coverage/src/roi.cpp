@@ -347,7 +347,14 @@ std::vector<GridPoint> SampleOctomap(const geometry::Scene& scene, double* step,
                             static_cast<octomap::key_type>(base[2] + c));
   }
   *step = res;
-  if (keys.empty()) return {};
+  // An empty tree (a truncated or garbled file OctoMap reads without complaint)
+  // is the file's fault, not the shapes'.
+  if (keys.empty())
+    throw InputError(scene.source_path, 0, "roi.octomap",
+                     std::string("the OctoMap has no ") +
+                         (want_occupied ? "occupied" : "free") + " cells (got " +
+                         *scene.roi.octomap_file + ", " +
+                         std::to_string(tree->getNumLeafNodes()) + " leaf nodes)");
   octomap::OcTreeKey min_key = keys.front();
   for (const auto& k : keys)
     for (int a = 0; a < 3; ++a) min_key[a] = std::min(min_key[a], k[a]);

@@ -264,6 +264,35 @@ TEST_F(OctomapRoi, LibraryMessagesAreCapturedInTheError) {
   EXPECT_EQ(printed, "");
 }
 
+// A garbled binary file that OctoMap reads as an empty tree, and a map without
+// the cells asked for: the OctoMap is blamed, not the ROI shapes.
+TEST_F(OctomapRoi, AMapWithoutTheCellsAskedForNamesTheMap) {
+  const std::string garbled = (dir_ / "garbled.bt").string();
+  std::ofstream(garbled, std::ios::binary)
+      << "# Octomap OcTree binary file\nid OcTree\nres 0.1\ndata\n\x01\x02";
+  try {
+    SampleRoi(Scene(garbled, geometry::OctomapCells::kFree));
+    ADD_FAILURE() << "no error for " << garbled;
+  } catch (const vantage::InputError& e) {
+    EXPECT_EQ(e.file(), "octo.yaml");
+    EXPECT_EQ(e.field(), "roi.octomap");
+    EXPECT_EQ(e.problem().rfind("the OctoMap has no free cells (got " + garbled, 0), 0u)
+        << e.what();
+  }
+  // An all-free map asked for occupied cells.
+  octomap::OcTree free_only(0.1);
+  free_only.updateNode(octomap::point3d(0.05f, 0.05f, 0.05f), false);
+  const std::string path = (dir_ / "free.bt").string();
+  ASSERT_TRUE(free_only.writeBinary(path));
+  try {
+    SampleRoi(Scene(path, geometry::OctomapCells::kOccupied));
+    ADD_FAILURE() << "no error";
+  } catch (const vantage::InputError& e) {
+    EXPECT_EQ(e.problem(),
+              "the OctoMap has no occupied cells (got " + path + ", 1 leaf nodes)");
+  }
+}
+
 TEST_F(OctomapRoi, MissingFileThrows) {
   EXPECT_THROW(
       SampleRoi(Scene((dir_ / "none.bt").string(), geometry::OctomapCells::kFree)),
