@@ -58,7 +58,7 @@ void PrintMesh(const geometry::Room& room, size_t i) {
       room.mesh_files[i].file_triangles != mesh.num_triangles())
     std::cout << room.mesh_files[i].file_triangles << " triangles decimated to "
               << mesh.num_triangles()
-              << Format(" (deviation %.4f m)", room.mesh_files[i].deviation_m);
+              << Format(" (deviation %.3g mm)", 1000.0 * room.mesh_files[i].deviation_m);
   else
     std::cout << Plural(mesh.num_triangles(), "triangle", "triangles");
   std::cout << Format(", bounds [%.3f, %.3f, %.3f] - [%.3f, %.3f, %.3f] m\n", lo.x(),

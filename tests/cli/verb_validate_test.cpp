@@ -72,7 +72,8 @@ TEST(Validate, ReportsEachMeshTrianglesAndBounds) {
   for (int j = 0; j <= 20; ++j)
     for (int i = 0; i <= 20; ++i)
       grid += "v " + std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " " +
-              std::to_string(1.0 + 0.05 * ((i * 7 + j * 3) % 5)) + "\n";
+              std::to_string(1.0 + 0.05 * ((i * i * 31 + j * j * 17 + i * j * 7) % 5)) +
+              "\n";
   for (int j = 0; j < 20; ++j)
     for (int i = 0; i < 20; ++i) {
       const int a = 1 + j * 21 + i;
@@ -95,7 +96,7 @@ TEST(Validate, ReportsEachMeshTrianglesAndBounds) {
   const int kept = std::stoi(r.out.substr(at + 40));
   EXPECT_LE(kept, 100);
   EXPECT_GT(kept, 10);
-  EXPECT_THAT(r.out.substr(at), HasSubstr("(deviation 0."));
+  EXPECT_THAT(r.out.substr(at), HasSubstr(" mm), bounds ["));
 }
 
 }  // namespace

@@ -108,6 +108,28 @@ TEST(DecimateMesh, MeetsTheBudgetKeepsTheBoundsAndReportsTheDeviation) {
   EXPECT_LT(deviation, 0.02);
 }
 
+// Steps of 5 cm between neighbouring vertices (a noisy scan): the deviation
+// is centimetres, and again the brute-force one.
+TEST(DecimateMesh, RoughSurfaceDeviationIsTheBruteForceOne) {
+  TriangleMesh mesh;
+  mesh.name = "rough";
+  for (int j = 0; j <= 20; ++j)
+    for (int i = 0; i <= 20; ++i)
+      mesh.vertices.emplace_back(
+          0.1 * i, 0.1 * j, 1.0 + 0.05 * ((i * i * 31 + j * j * 17 + i * j * 7) % 5));
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) {
+      const int a = j * 21 + i;
+      mesh.triangles.emplace_back(a, a + 1, a + 22);
+      mesh.triangles.emplace_back(a, a + 22, a + 21);
+    }
+  const TriangleMesh original = mesh;
+  const double deviation = DecimateMesh(mesh, 100);
+  EXPECT_LE(mesh.num_triangles(), 100u);
+  EXPECT_NEAR(deviation, BruteForceDeviation(original.vertices, mesh), 1e-5);
+  EXPECT_GT(deviation, 0.01);
+}
+
 TEST(DecimateMesh, AMeshWithinTheBudgetIsLeftAsItIs) {
   TriangleMesh mesh = WavyFloor(10, 10);
   const TriangleMesh before = mesh;
