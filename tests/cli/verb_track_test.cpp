@@ -129,7 +129,7 @@ TEST_F(Track, BadRecordingExitsTwoAndWritesNothing) {
   const CliResult missing =
       RunVantage({"track", scene_path_, layout_path_, dir_ / "none", "-o", out}, dir_);
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_THAT(missing.err, HasSubstr("index.jsonl"));
+  EXPECT_THAT(missing.err, HasSubstr(dir_ / "none" + ": recording folder not found"));
   EXPECT_FALSE(fs::exists(out));
 }
 
