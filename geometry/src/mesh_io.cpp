@@ -55,10 +55,11 @@ void CheckObjFaceIndices(const std::string& path) {
     std::string tag;
     words >> tag;
     if (tag == "v") {
-      double xyz[3];
-      if (!(words >> xyz[0] >> xyz[1] >> xyz[2]))
-        throw InputError(path, line_no, "",
-                         "a vertex needs 3 numbers (got " + line.substr(0, 40) + ")");
+      double x, y, z;
+      if (!(words >> x >> y >> z))
+        throw InputError(
+            path, line_no, "",
+            "cannot read vertex: expected three numbers (got \"" + line + "\")");
       ++vertices;
     }
     if (tag != "f") continue;

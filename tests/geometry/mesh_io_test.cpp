@@ -243,7 +243,7 @@ TEST(LoadMesh, MalformedFile) {
   const std::string dir = TestDir();
   // A vertex that is not a number, on its line (not a face index out of range).
   const std::string bad = Write(dir, "bad.obj", "v 0 0 zero\nf 1 2 3\n");
-  ExpectMeshError(bad, "a vertex needs 3 numbers (got v 0 0 zero)");
+  ExpectMeshError(bad, "cannot read vertex: expected three numbers (got \"v 0 0 zero\")");
   try {
     LoadMesh(bad);
   } catch (const InputError& e) {
