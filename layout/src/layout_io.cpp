@@ -1,6 +1,7 @@
 #include "vantage/layout/layout_io.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -245,23 +247,44 @@ LayoutMetadata ReadMetadata(const Reader& r, const json& v, const std::string& p
   return m;
 }
 
+// The number that starts `text` at `pos`, or -1; `pos` moves past it.
+long long DigitsAt(const std::string& text, size_t& pos) {
+  const size_t end = text.find_first_not_of("0123456789", pos);
+  if (end == pos || end == std::string::npos || end - pos > 12) return -1;
+  const long long v = std::stoll(text.substr(pos, end - pos));
+  pos = end;
+  return v;
+}
+
 // nlohmann's parse errors read "[json.exception.parse_error.101] parse error at
 // line 3, column 5: syntax error while parsing ..."; keep the line and the text.
+// Found by hand, not by std::regex: its recursive matcher overflowed the stack on
+// the long messages nlohmann gives for long runs of whitespace (fuzz/layout_fuzz).
 [[noreturn]] void ThrowSyntaxError(const std::string& file, const std::string& text,
                                    const json::exception& e) {
-  static const std::regex kWhere(R"(at line (\d+), column (\d+): (.*)$)");
   const std::string what = e.what();
-  std::smatch m;
-  if (std::regex_search(what, m, kWhere))
-    throw InputError(file, std::stoi(m[1].str()), "JSON",
-                     m[3].str() + " (column " + m[2].str() + ")");
+  if (size_t at = what.find("at line "); at != std::string::npos) {
+    size_t pos = at + 8;
+    const long long line = DigitsAt(what, pos);
+    if (line >= 0 && what.compare(pos, 9, ", column ") == 0) {
+      pos += 9;
+      const long long column = DigitsAt(what, pos);
+      if (column >= 0 && what.compare(pos, 2, ": ") == 0)
+        throw InputError(
+            file, static_cast<int>(std::min<long long>(line, INT_MAX)), "JSON",
+            what.substr(pos + 2) + " (column " + std::to_string(column) + ")");
+    }
+  }
   // Number overflow (out_of_range.406: "number overflow parsing '1e999'") has no
   // position: find the literal in the text.
-  static const std::regex kOverflow(R"(number overflow parsing '([^']*)')");
-  if (std::regex_search(what, m, kOverflow)) {
-    const size_t at = text.find(m[1].str());
-    throw InputError(file, at == std::string::npos ? 0 : detail::LineOfByte(text, at),
-                     "JSON", "number out of range (got " + m[1].str() + ")");
+  constexpr std::string_view kOverflow = "number overflow parsing '";
+  if (const size_t at = what.find(kOverflow); at != std::string::npos) {
+    const size_t begin = at + kOverflow.size();
+    const std::string literal = what.substr(begin, what.find('\'', begin) - begin);
+    const size_t in_text = text.find(literal);
+    throw InputError(file,
+                     in_text == std::string::npos ? 0 : detail::LineOfByte(text, in_text),
+                     "JSON", "number out of range (got " + literal + ")");
   }
   const size_t close = what.find("] ");
   throw InputError(file, 0, "JSON",

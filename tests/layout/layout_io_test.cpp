@@ -210,6 +210,25 @@ TEST(LayoutIo, SyntaxErrorHasItsLine) {
   EXPECT_THAT(e.what(), HasSubstr("column"));
 }
 
+// Found by fuzz/layout_fuzz.cpp: a long run of tabs and carriage returns made
+// nlohmann's message long enough that std::regex, matching it to find the line,
+// overflowed the stack. The line and column come out of the message by hand.
+TEST(LayoutIo, LongWhitespaceRunInASyntaxErrorHasItsLine) {
+  const std::string text = "{\n  \"cameras\"" + std::string(5000, '\t') + ":" +
+                           std::string(3000, '\t') + std::string(2000, '\r') +
+                           std::string(3000, '\t');
+  const InputError e = ErrorOf(text);
+  EXPECT_EQ(e.file(), "bad.json");
+  EXPECT_EQ(e.field(), "JSON");
+  EXPECT_GE(e.line(), 2);
+  EXPECT_NE(e.problem().find("syntax error"), std::string::npos) << e.problem();
+  EXPECT_NE(e.problem().find("(column "), std::string::npos) << e.problem();
+  // The overflow message keeps its literal and line.
+  const InputError big = ErrorOf("{\n  \"version\": 1e999\n}");
+  EXPECT_EQ(big.line(), 2);
+  EXPECT_EQ(big.problem(), "number out of range (got 1e999)");
+}
+
 TEST(LayoutIo, TruncatedFileIsASyntaxError) {
   const std::string text = std::string(kGood).substr(0, 120);
   const InputError e = ErrorOf(text);
