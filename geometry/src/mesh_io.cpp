@@ -42,9 +42,10 @@ std::string Str(double v) {
   return os.str();
 }
 
-// OBJ face indices, checked with their line before CGAL reads the file (its
-// reader drops an index past the end, leaving a face that seems to have too
-// few vertices): 1-based, or negative counting back from the last vertex.
+// OBJ vertices and face indices, checked with their line before CGAL reads the
+// file (its reader drops an index past the end, leaving a face that seems to
+// have too few vertices): 3 numbers per vertex; indices 1-based, or negative
+// counting back from the last vertex.
 void CheckObjFaceIndices(const std::string& path) {
   std::ifstream in(path);
   long long vertices = 0;
