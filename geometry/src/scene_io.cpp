@@ -829,7 +829,8 @@ RoiSpec ParseRoi(const Value& v, const Room& room) {
     RoiSpec only;
     only.from_room = roi.from_room;
     Eigen::Vector3d lo, hi;
-    if (RoiShapeBounds(only, room, &lo, &hi)) extents.push_back({lo, hi, m.Need("from_room")});
+    if (RoiShapeBounds(only, room, &lo, &hi))
+      extents.push_back({lo, hi, m.Need("from_room")});
   }
   CheckRoiSize(extents, roi.step_m, m.Need("step"));
   return roi;
