@@ -2,7 +2,8 @@
 # The main job on the bundled examples (after scripts/setup.sh), everything written
 # under out/ (OUT=... to change):
 #   seed lab (paper 001): validate, plan the fewest cameras (with the lower bound),
-#   check the layout (coverage heat map), installer exports (CSV, SVG plan, PDF pack),
+#   check the layout (coverage heat map), installer exports (CSV, SVG plan, PDF pack,
+#   the offline HTML 3-D view),
 #   the as-built check of the bundled calibration example, and a 30 s closed-loop
 #   simulation of the tracker on the planned layout (metrics, log, plots);
 #   office (L-shaped room, pillar, table mesh, occlusion on): validate and plan.
@@ -26,7 +27,7 @@ echo "== seed lab: check the written layout"
 $V check "$lab" "$OUT/seed-lab/layout.json" --map "$OUT/seed-lab/coverage.png"
 echo
 echo "== seed lab: installer exports"
-for f in csv svg pdf; do
+for f in csv svg pdf html; do
   $V export "$lab" "$OUT/seed-lab/layout.json" -o "$OUT/seed-lab/layout.$f"
 done
 echo
@@ -46,4 +47,4 @@ $V validate examples/office/scene.yaml
 $V plan examples/office/scene.yaml -o "$OUT/office/layout.json" --ilp-time-limit 20 || true
 $V check examples/office/scene.yaml "$OUT/office/layout.json" --map "$OUT/office/coverage.png" || true
 echo
-echo "Outputs are in $OUT/: layout.json, coverage.png, layout.csv/svg/pdf, simulation/."
+echo "Outputs are in $OUT/: layout.json, coverage.png, layout.csv/svg/pdf/html (open the .html in a browser), simulation/."
