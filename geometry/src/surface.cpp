@@ -5,20 +5,14 @@
 #include <cmath>
 #include <utility>
 
+#include "vantage/geometry/shell.hpp"
+
 namespace vantage::geometry {
 namespace {
 
 // Below this horizontal length the normal counts as vertical and the yaw
 // reference is the surface's yaw_ref (a ceiling or a floor-parallel patch).
 constexpr double kVerticalNormal = 1e-9;
-
-double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                         const Eigen::Vector2d& b) {
-  const Eigen::Vector2d d = b - a;
-  const double len2 = d.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * d - p).norm();
-}
 
 }  // namespace
 
@@ -78,17 +72,7 @@ Eigen::Vector3d Surface::PositionAt(double u, double v) const {
 }
 
 bool Surface::Contains(double u, double v, double tolerance_m) const {
-  const Eigen::Vector2d p(u, v);
-  bool inside = false;
-  for (size_t i = 0, n = polygon_uv_.size(), j = n - 1; i < n; j = i++) {
-    const Eigen::Vector2d& a = polygon_uv_[i];
-    const Eigen::Vector2d& b = polygon_uv_[j];
-    if (DistanceToSegment(p, a, b) <= tolerance_m) return true;
-    if ((a.y() > v) != (b.y() > v) &&
-        u < (b.x() - a.x()) * (v - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
+  return InPolygonXy(polygon_uv_, Eigen::Vector2d(u, v), tolerance_m);
 }
 
 YawPitchRoll Surface::Orientation(const SurfaceState& state) const {

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "scene_text.hpp"
 #include "vantage/errors.hpp"
 #include "vantage/geometry/scene_io.hpp"
 
@@ -21,15 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder per test, under the GoogleTest temp dir.
-std::string TestDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / "vantage_mesh_io" /
-                       (std::string(info->test_suite_name()) + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
+std::string TestDir() { return testing::FreshTestDir("vantage_mesh_io"); }
 
 std::string Write(const std::string& dir, const std::string& name,
                   const std::string& text) {

@@ -1,10 +1,12 @@
 #pragma once
 // Editing scene texts in tests: one replacement at a time, and where a marker
-// sits (for the line an error must name). Shared by the scene_io tests.
+// sits (for the line an error must name); a fresh folder per test for the
+// files a scene refers to. Shared by the geometry tests.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <string>
 
 namespace vantage::geometry::testing {
@@ -24,6 +26,17 @@ inline int LineOf(const std::string& text, const std::string& marker) {
   const size_t at = text.find(marker);
   EXPECT_NE(at, std::string::npos) << marker;
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+// A fresh, empty folder for the running test: TempDir()/`area`/<suite>_<name>.
+inline std::string FreshTestDir(const std::string& area) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / area /
+      (std::string(info->test_suite_name()) + "_" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
 }
 
 // A rail and a camera: what a scene needs besides its room and ROI.
