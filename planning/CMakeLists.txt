@@ -5,6 +5,7 @@ vantage_module(planning SOURCES
   src/paper_pso.cpp
   src/planner.cpp
   src/refine.cpp
+  src/refine_surrogate.cpp
   # Set-cover planner (candidate grid, exact ILP, continuous lower bound).
   src/candidates.cpp
   src/relaxed_bound.cpp

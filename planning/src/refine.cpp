@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "paper_pso_detail.hpp"
+#include "refine_surrogate.hpp"
 #include "run_helpers.hpp"
 #include "vantage/coverage/report.hpp"
 #include "vantage/geometry/format.hpp"
@@ -44,178 +45,6 @@ bool AlgorithmFromName(const std::string& name, bool sum_mode, nlopt::algorithm*
     return false;
   return true;
 }
-
-// Points per block of the surrogate: fixed, so sums are always taken in the same
-// order whatever the thread count (determinism).
-constexpr size_t kBlock = 1024;
-constexpr float kOccludedMargin = -1e3f;  // m: an occluded camera is far "outside"
-
-double Sigma(double t) { return 0.5 * (1.0 + t / std::sqrt(1.0 + t * t)); }
-
-struct CameraCoeffs {
-  float ox, oy, oz;
-  float c[3][3];
-  Eigen::Vector3f origin;
-};
-
-CameraCoeffs Coeffs(const geometry::Pose& pose) {
-  CameraCoeffs k;
-  const Eigen::Matrix3d rt = pose.linear().transpose();
-  const Eigen::Vector3d o = pose.translation();
-  k.ox = static_cast<float>(o.x());
-  k.oy = static_cast<float>(o.y());
-  k.oz = static_cast<float>(o.z());
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) k.c[r][c] = static_cast<float>(rt(r, c));
-  k.origin = o.cast<float>();
-  return k;
-}
-
-// The smoothed objectives over all cameras (see refine.hpp). const =>
-// thread-safe; evaluation runs in parallel over fixed point blocks.
-class Surrogate {
- public:
-  Surrogate(const coverage::CoverageEngine& engine, const RefineOptions& options, int k)
-      : roi_(engine.roi()),
-        fov_(engine.fov()),
-        occluder_(engine.occluder()),
-        options_(options),
-        k_(k) {
-    nh_ = static_cast<float>(std::sqrt(1.0 + fov_.tan_half_h * fov_.tan_half_h));
-    nv_ = static_cast<float>(std::sqrt(1.0 + fov_.tan_half_v * fov_.tan_half_v));
-    const double w = options.objective == RefineOptions::Objective::kSumN
-                         ? std::max(options.sigmoid_width_m, options.coverage_width_m)
-                         : options.margin_softness_m;
-    ray_threshold_ = static_cast<float>(-4.0 * w);
-  }
-
-  double Value(const std::vector<geometry::Pose>& poses) const {
-    std::vector<CameraCoeffs> cams;
-    for (const auto& p : poses) cams.push_back(Coeffs(p));
-    const size_t n = roi_.size();
-    const size_t blocks = (n + kBlock - 1) / kBlock;
-    std::vector<BlockSum> sums(blocks);
-    tbb::parallel_for(size_t{0}, blocks, [&](size_t b) {
-      sums[b] = Block(cams, b * kBlock, std::min(n, (b + 1) * kBlock));
-    });
-    if (options_.objective == RefineOptions::Objective::kSumN) {
-      double sigma = 0.0, penalty = 0.0;
-      for (const auto& s : sums) {
-        sigma += s.sigma;
-        penalty += s.penalty;
-      }
-      return sigma - options_.coverage_weight * penalty;
-    }
-    // Soft minimum, combined from per-block (minimum, scaled sum) pairs.
-    double gmin = std::numeric_limits<double>::infinity();
-    for (const auto& s : sums) gmin = std::min(gmin, s.min_m);
-    const double t = options_.margin_softness_m;
-    double total = 0.0;
-    for (const auto& s : sums) total += s.exp_sum * std::exp(-(s.min_m - gmin) / t);
-    return gmin - t * std::log(total);
-  }
-
- private:
-  struct BlockSum {
-    double sigma = 0.0, penalty = 0.0;
-    double min_m = std::numeric_limits<double>::infinity();
-    double exp_sum = 0.0;
-  };
-  struct Buffers {
-    std::vector<float> m, top;
-    std::vector<float> tx, ty, tz;
-    std::vector<uint8_t> occ;
-    std::vector<uint32_t> idx;
-  };
-
-  BlockSum Block(const std::vector<CameraCoeffs>& cams, size_t begin, size_t end) const {
-    Buffers& buf = buffers_.local();
-    const size_t len = end - begin;
-    const int k = k_;
-    buf.m.resize(len);
-    buf.top.assign(len * static_cast<size_t>(k), -std::numeric_limits<float>::infinity());
-    const float xmin = static_cast<float>(fov_.x_min),
-                xmax = static_cast<float>(fov_.x_max);
-    const float th = static_cast<float>(fov_.tan_half_h),
-                tv = static_cast<float>(fov_.tan_half_v);
-    const float my = static_cast<float>(fov_.margin_y),
-                mz = static_cast<float>(fov_.margin_z);
-    const float inv_nh = 1.0f / nh_, inv_nv = 1.0f / nv_;
-    const double w = options_.sigmoid_width_m;
-    BlockSum out;
-    for (const auto& c : cams) {
-      const float* px = roi_.x.data() + begin;
-      const float* py = roi_.y.data() + begin;
-      const float* pz = roi_.z.data() + begin;
-      float* m = buf.m.data();
-      for (size_t i = 0; i < len; ++i) {
-        const float dx = px[i] - c.ox, dy = py[i] - c.oy, dz = pz[i] - c.oz;
-        const float x = c.c[0][0] * dx + c.c[0][1] * dy + c.c[0][2] * dz;
-        const float y = c.c[1][0] * dx + c.c[1][1] * dy + c.c[1][2] * dz;
-        const float z = c.c[2][0] * dx + c.c[2][1] * dy + c.c[2][2] * dz;
-        const float a = std::min(x - xmin, xmax - x);
-        const float b = (th * x - my - std::fabs(y)) * inv_nh;
-        const float d = (tv * x - mz - std::fabs(z)) * inv_nv;
-        m[i] = std::min(a, std::min(b, d));
-      }
-      if (occluder_ != nullptr) {
-        buf.idx.clear();
-        for (size_t i = 0; i < len; ++i)
-          if (m[i] > ray_threshold_) buf.idx.push_back(static_cast<uint32_t>(i));
-        const size_t r = buf.idx.size();
-        if (r > 0) {
-          buf.tx.resize(r);
-          buf.ty.resize(r);
-          buf.tz.resize(r);
-          buf.occ.assign(r, 0);
-          for (size_t j = 0; j < r; ++j) {
-            buf.tx[j] = px[buf.idx[j]];
-            buf.ty[j] = py[buf.idx[j]];
-            buf.tz[j] = pz[buf.idx[j]];
-          }
-          occluder_->Occluded(c.origin, buf.tx.data(), buf.ty.data(), buf.tz.data(), r,
-                              buf.occ.data());
-          for (size_t j = 0; j < r; ++j)
-            if (buf.occ[j]) m[buf.idx[j]] = kOccludedMargin;
-        }
-      }
-      for (size_t i = 0; i < len; ++i) {
-        if (options_.objective == RefineOptions::Objective::kSumN)
-          out.sigma += Sigma(static_cast<double>(m[i]) / w);
-        // Keep the k largest margins of the point, descending.
-        float* top = buf.top.data() + i * static_cast<size_t>(k);
-        float v = m[i];
-        for (int j = 0; j < k; ++j)
-          if (v > top[j]) std::swap(v, top[j]);
-      }
-    }
-    for (size_t i = 0; i < len; ++i) {
-      const double mk = buf.top[i * static_cast<size_t>(k) + (k - 1)];
-      if (options_.objective == RefineOptions::Objective::kSumN) {
-        // A smoothed uncovered count: 1 far outside, 1/2 on the boundary.
-        out.penalty += 1.0 - Sigma(mk / options_.coverage_width_m);
-      } else {
-        out.min_m = std::min(out.min_m, mk);
-      }
-    }
-    if (options_.objective == RefineOptions::Objective::kMinMargin) {
-      const double t = options_.margin_softness_m;
-      for (size_t i = 0; i < len; ++i)
-        out.exp_sum +=
-            std::exp(-(buf.top[i * static_cast<size_t>(k) + (k - 1)] - out.min_m) / t);
-    }
-    return out;
-  }
-
-  const coverage::RoiSamples& roi_;
-  const geometry::FovLimits& fov_;
-  const coverage::RayCaster* occluder_;
-  const RefineOptions& options_;
-  int k_;
-  float nh_ = 1.0f, nv_ = 1.0f;
-  float ray_threshold_ = 0.0f;
-  mutable tbb::enumerable_thread_specific<Buffers> buffers_;
-};
 
 // The exact objective of a state: feasible (nothing uncovered) and its value
 // (sum n, or the min margin).
@@ -294,6 +123,7 @@ std::string RefineOptions::validate() const {
     return "initial_step must be in [0, 1] (0 = auto)";
   if (!(sigmoid_width_m > 0.0) || !std::isfinite(sigmoid_width_m))
     return "sigmoid_width_m must be > 0";
+  if (!(cutoff_widths > 0.0)) return "cutoff_widths must be > 0";
   if (!(coverage_weight >= 0.0) || !std::isfinite(coverage_weight))
     return "coverage_weight must be >= 0";
   if (!(coverage_width_m > 0.0) || !std::isfinite(coverage_width_m))
@@ -438,7 +268,7 @@ PlanSummary RefineLayout(const geometry::Scene& scene,
   std::vector<geometry::SurfaceState> initial_surface;
   for (const SurfaceMover& m : surface_movers) initial_surface.push_back(m.initial);
 
-  const Surrogate surrogate(engine, options, k);
+  const detail::RefineSurrogate surrogate(engine, options, k);
   std::vector<CameraState> best_states = initial;
   std::vector<geometry::SurfaceState> best_surface = initial_surface;
   Exact best = exact(initial, initial_surface);

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -246,22 +247,38 @@ double RowGenerator::TileSize(const std::vector<uint32_t>& points) const {
   return std::clamp(std::sqrt(64.0 / std::max(per_m2, 1e-9)), 0.5, 4.0);
 }
 
-void RowGenerator::Bound(const SparseCover& problem, const ReduceResult& reduced,
-                         const std::vector<uint32_t>& cover, double time_limit_s) {
+// The LP/Lagrangian bound of a reduced problem plus its `forced` columns, at
+// least `known` (a bound already proven). cover: a seed cover (reduced
+// indices; may be empty); cover_size: a full cover's size (0: none yet).
+FinalBoundResult ReducedBound(const SparseCover& problem, size_t forced,
+                              const std::vector<uint32_t>& cover, size_t cover_size,
+                              int known, double time_limit_s, int threads,
+                              const std::function<bool()>& should_stop) {
   ColgenOptions co;
   co.time_limit_s = std::max(0.05, time_limit_s);
-  const int64_t forced = static_cast<int64_t>(reduced.forced.size());
-  co.upper_bound = have_full_ ? static_cast<int64_t>(best_.size()) - forced : 0;
-  co.should_stop = [&] { return stop_.stop_requested(); };
-  co.threads = SearchThreads();
-  Report("grid-bound");
+  co.upper_bound = cover_size > 0 ? static_cast<int64_t>(cover_size - forced) : 0;
+  co.should_stop = should_stop;
+  co.threads = threads;
   std::vector<std::vector<uint32_t>> seeds;
   if (!cover.empty()) seeds.push_back(cover);
   const ColgenResult b = ColgenBound(problem, seeds, co);
-  const int bound = static_cast<int>(b.bound + forced);
-  if (bound > lower_bound_) {
-    lower_bound_ = bound;
-    result_.bound_method = b.lp_optimal ? "lp" : "lagrangian";
+  FinalBoundResult out;
+  out.lower_bound =
+      std::max(known, static_cast<int>(b.bound + static_cast<int64_t>(forced)));
+  if (out.lower_bound > known) out.method = b.lp_optimal ? "lp" : "lagrangian";
+  out.time_limited = b.time_limited;
+  return out;
+}
+
+void RowGenerator::Bound(const SparseCover& problem, const ReduceResult& reduced,
+                         const std::vector<uint32_t>& cover, double time_limit_s) {
+  Report("grid-bound");
+  const FinalBoundResult b = ReducedBound(
+      problem, reduced.forced.size(), cover, have_full_ ? best_.size() : 0, lower_bound_,
+      time_limit_s, SearchThreads(), [&] { return stop_.stop_requested(); });
+  if (b.lower_bound > lower_bound_) {
+    lower_bound_ = b.lower_bound;
+    result_.bound_method = b.method;
   }
   result_.time_limited |= b.time_limited;
   bounded_rows_ = row_points_.size();
@@ -820,12 +837,15 @@ RowGenerationResult RowGenerator::Run() {
   // bound's LP.
   if (searched == &problem_) last_reduced_cover = best_;
   // A proven bound of the final R when the ILP did not give one.
-  if (!exact_done && result_.rounds > 0 && searched->num_rows > 0 &&
+  const bool final_bound =
+      !exact_done && result_.rounds > 0 && searched->num_rows > 0 &&
       !stop_.stop_requested() && bounded_rows_ != row_points_.size() &&
-      !(have_full_ && lower_bound_ >= static_cast<int>(best_.size())))
-    Bound(*searched, reduced, last_reduced_cover,
-          searched->nnz() > o_.large_bound_nnz ? o_.large_bound_time_limit_s
-                                               : o_.bound_time_limit_s);
+      !(have_full_ && lower_bound_ >= static_cast<int>(best_.size()));
+  const double bound_limit_s = searched->nnz() > o_.large_bound_nnz
+                                   ? o_.large_bound_time_limit_s
+                                   : o_.bound_time_limit_s;
+  if (final_bound && !o_.defer_final_bound)
+    Bound(*searched, reduced, last_reduced_cover, bound_limit_s);
   result_.stopped = stop_.stop_requested();
   result_.chosen = best_;
   result_.full = have_full_;
@@ -833,8 +853,24 @@ RowGenerationResult RowGenerator::Run() {
   result_.rows = row_points_;
   result_.row_demand.assign(problem_.demand.begin(), problem_.demand.end());
   result_.optimal = have_full_ && lower_bound_ >= static_cast<int>(best_.size());
+  if (final_bound && o_.defer_final_bound) {
+    // The job owns what it bounds; the generator (and R's row-major copy) is
+    // gone when it runs.
+    auto owned = std::make_shared<SparseCover>(
+        searched == &problem_ ? std::move(problem_) : std::move(reduced.reduced));
+    const size_t forced = reduced.forced.size();
+    const size_t cover_size = have_full_ ? best_.size() : 0;
+    const int known = lower_bound_;
+    const int threads = SearchThreads();
+    result_.final_bound = [owned, forced, cover = std::move(last_reduced_cover),
+                           cover_size, known, bound_limit_s,
+                           threads](const std::function<bool()>& should_stop) {
+      return ReducedBound(*owned, forced, cover, cover_size, known, bound_limit_s,
+                          threads, should_stop);
+    };
+  }
   result_.seconds = SecondsSince(t0_);
-  return result_;
+  return std::move(result_);
 }
 
 }  // namespace

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "run_helpers.hpp"
 #include "vantage/coverage/report.hpp"
@@ -44,6 +46,10 @@ struct Selection {
   std::vector<int> bound_demand;       // their demand (dense mode: `demand`)
   std::vector<std::string> notes;
   size_t peak_bytes = 0;  // estimate of the selection's peak memory
+  // Point mode: the final bound of the selection's restricted problem, still
+  // to run (null: none needed); lower_bound is the bound before it.
+  FinalBoundJob final_bound;
+  std::string bound_method;  // how lower_bound was proven ("trivial": not at all)
   int Demand(size_t e) const { return demand[e]; }
 };
 
@@ -108,7 +114,8 @@ Selection SelectRows(const coverage::CoverageEngine& engine,
   rg.seed = options.seed;
   rg.time_limit_s = options.ilp_time_limit_s;
   rg.threads = options.threads;
-  const RowGenerationResult r = SelectByRowGeneration(
+  rg.defer_final_bound = true;
+  RowGenerationResult r = SelectByRowGeneration(
       engine, poses, rg, stop, report,
       [&](const std::vector<uint32_t>& chosen) { checkpoint(chosen); });
   Selection sel;
@@ -121,14 +128,15 @@ Selection SelectRows(const coverage::CoverageEngine& engine,
   sel.bound_points = r.rows;
   sel.peak_bytes = r.peak_bytes;
   sel.bound_demand = r.row_demand;
+  sel.final_bound = std::move(r.final_bound);
+  sel.bound_method = r.bound_method.empty() ? "trivial" : r.bound_method;
   std::ostringstream os;
   os << "grid selection by row generation: " << r.rows.size() << " of "
      << engine.roi().size() << " points as rows after " << r.rounds << " rounds, "
      << r.nnz << " nonzeros over " << poses.size() << " candidates; reductions removed "
      << r.rows_reduced << " rows and " << r.columns_reduced << " candidates, forced "
-     << r.columns_forced << "; bound " << r.lower_bound << " ("
-     << (r.bound_method.empty() ? "trivial" : r.bound_method) << "), memory estimate "
-     << (r.peak_bytes >> 20) << " MiB, " << Fixed(r.seconds, 1) << " s";
+     << r.columns_forced << "; memory estimate " << (r.peak_bytes >> 20) << " MiB, "
+     << Fixed(r.seconds, 1) << " s";
   sel.notes.push_back(os.str());
   if (r.time_limited)
     sel.notes.push_back(
@@ -274,13 +282,43 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   best_uncovered = 0;
   bool stopped = sel.stopped;
 
-  // 3. Continuous lower bound. Its state cells cover the rails only, so with
-  // mounting surfaces it would not bound the problem: skipped, and said so.
+  // 3. Bounds: the final LP/Lagrangian bound of the selection's restricted
+  // problem (point mode), then the continuous bound. Neither changes the
+  // layout, so when the refinement runs they run on a thread of their own next
+  // to it (and the re-check); they write only `bounds`, merged after the join,
+  // and never call the progress sink (whose contract is the calling thread).
+  struct Bounds {
+    int grid = 0;
+    std::string grid_method;
+    double grid_seconds = 0.0;
+    bool grid_time_limited = false;
+    bool ran_grid = false;
+    int continuous = 0;
+    std::vector<std::string> notes;
+  } bounds;
+  bounds.grid = sel.lower_bound;
+  bounds.grid_method = sel.bound_method;
+  const bool continuous = options.continuous_bound && scene.surfaces.empty();
+  // Mounting surfaces: the continuous bound's state cells cover the rails only,
+  // so it would not bound the problem.
   if (options.continuous_bound && !scene.surfaces.empty())
     summary.notes.push_back(
         "continuous bound skipped: it covers rail states only and the scene has "
         "mounting surfaces (the grid's ILP bound still holds for the grid)");
-  if (options.continuous_bound && scene.surfaces.empty() && !stop.stop_requested()) {
+  auto run_bounds = [&](const ProgressSink& bound_report) {
+    if (sel.final_bound && !stop.stop_requested()) {
+      const auto start = Clock::now();
+      const FinalBoundResult b = sel.final_bound([&] { return stop.stop_requested(); });
+      bounds.ran_grid = true;
+      bounds.grid_seconds = SecondsSince(start);
+      bounds.grid_time_limited = b.time_limited;
+      if (b.lower_bound > bounds.grid) {
+        bounds.grid = b.lower_bound;
+        bounds.grid_method = b.method;
+      }
+      sel.final_bound = nullptr;  // frees the restricted problem
+    }
+    if (!continuous || stop.stop_requested()) return;
     ContinuousBoundOptions bo;
     bo.cells = options.cells;
     if (bo.cells.s_step_m <= 0.0) bo.cells.s_step_m = options.grid.s_step_m;
@@ -302,18 +340,16 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
       be.face_test = options.face_test;
     }
     if (face) {
-      const ContinuousBound cb =
-          ComputeContinuousBound(scene, fov, be, sel.bound_demand, bo, &stop, report);
+      const ContinuousBound cb = ComputeContinuousBound(scene, fov, be, sel.bound_demand,
+                                                        bo, &stop, bound_report);
       if (cb.valid) {
-        summary.continuous_lower_bound = cb.bound;
-        // Grid layouts are continuous layouts: the bound holds for the grid too.
-        summary.lower_bound = std::max(summary.lower_bound, cb.bound);
-        summary.notes.push_back("continuous bound over " + std::to_string(cb.cells) +
-                                " state cells (radii <= " +
-                                Fixed(geometry::RadToDeg(cb.max_rotation_rad), 2) +
-                                " deg, " + Fixed(cb.max_translation_m, 3) +
-                                " m); relaxed cover " + std::to_string(cb.relaxed_cover) +
-                                (cb.ilp_optimal ? " (optimal)" : ""));
+        bounds.continuous = cb.bound;
+        bounds.notes.push_back("continuous bound over " + std::to_string(cb.cells) +
+                               " state cells (radii <= " +
+                               Fixed(geometry::RadToDeg(cb.max_rotation_rad), 2) +
+                               " deg, " + Fixed(cb.max_translation_m, 3) +
+                               " m); relaxed cover " + std::to_string(cb.relaxed_cover) +
+                               (cb.ilp_optimal ? " (optimal)" : ""));
       }
     } else {
       // Point mode: sparse relaxed sets over the selection's rows (a bound
@@ -332,22 +368,19 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
       ao.time_limit_s = options.bound_time_limit_s;
       ao.known_upper_bound = summary.cameras;
       ao.threads = options.threads;
-      phase("bound");
       const ContinuousBoundResult cb = ComputeAdaptiveContinuousBound(
           scene, fov, roi, sel.bound_points, sel.bound_demand, ao,
           [&] { return stop.stop_requested(); });
       if (cb.valid) {
-        summary.continuous_lower_bound = cb.bound;
-        summary.lower_bound = std::max(summary.lower_bound, cb.bound);
-        summary.notes.push_back("continuous bound over " + std::to_string(cb.cells) +
-                                " state cells (" + std::to_string(cb.refinements) +
-                                " refinements, " + std::to_string(cb.initial_cells) +
-                                " at first) and the selection's " +
-                                std::to_string(sel.bound_points.size()) + " rows");
+        bounds.continuous = cb.bound;
+        bounds.notes.push_back("continuous bound over " + std::to_string(cb.cells) +
+                               " state cells (" + std::to_string(cb.refinements) +
+                               " refinements, " + std::to_string(cb.initial_cells) +
+                               " at first) and the selection's " +
+                               std::to_string(sel.bound_points.size()) + " rows");
       }
     }
-  }
-  summary.optimal_for_grid = summary.lower_bound >= summary.cameras;
+  };
 
   // 4. Refinement (point mode, everything coverable, a full cover; not beyond
   // the joint phase's camera cap, where only the per-camera final step would
@@ -358,12 +391,40 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     summary.notes.push_back(
         "refinement skipped: " + std::to_string(layout.cameras.size()) + " cameras > " +
         std::to_string(options.refine_options.max_joint_cameras));
-  if (!face && options.refine && refine_fits && summary.uncoverable == 0 &&
-      !stop.stop_requested() && !layout.cameras.empty()) {
+  const bool refine = !face && options.refine && refine_fits &&
+                      summary.uncoverable == 0 && !stop.stop_requested() &&
+                      !layout.cameras.empty();
+  const bool any_bound = sel.final_bound != nullptr || continuous;
+  if (any_bound) phase("bound");
+  std::exception_ptr bound_error;
+  std::thread bound_thread;
+  if (refine && any_bound) {
+    bound_thread = std::thread([&] {
+      try {
+        run_bounds(ProgressSink{});
+      } catch (...) {
+        bound_error = std::current_exception();
+      }
+    });
+  } else if (any_bound) {
+    run_bounds(report);
+  }
+  // Joins the bound thread on every way out of this scope (an exception too).
+  struct Joiner {
+    std::thread& thread;
+    ~Joiner() {
+      if (thread.joinable()) thread.join();
+    }
+  } joiner{bound_thread};
+  if (refine) {
     phase("refine");
     RefineOptions ro = options.refine_options;
     ro.seed = options.seed;
     ro.threads = options.threads;
+    // Next to the bounds' thread: one core fewer (the result does not depend
+    // on the thread count, refine.hpp).
+    if (bound_thread.joinable() && ro.threads == 0)
+      ro.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
     // RefineLayout keeps the scene's k: hand it the k this plan is for.
     geometry::Scene scene_k = scene;
     scene_k.requirements.k = k;
@@ -404,6 +465,30 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     summary.min_margin_m = margin.min_margin_m;
     summary.min_margin_deg = margin.min_margin_deg;
   }
+
+  // The bounds, joined here when they ran next to the refinement.
+  if (bound_thread.joinable()) {
+    phase("bound");
+    bound_thread.join();
+  }
+  if (bound_error) std::rethrow_exception(bound_error);
+  if (stop.stop_requested()) stopped = true;
+  summary.lower_bound = std::max(summary.lower_bound, bounds.grid);
+  if (!face)
+    summary.notes.push_back(
+        "grid bound " + std::to_string(bounds.grid) + " (" + bounds.grid_method +
+        (bounds.ran_grid ? "; the final bound of the restricted problem took " +
+                               Fixed(bounds.grid_seconds, 1) + " s" +
+                               (bounds.grid_time_limited ? ", time-limited" : "")
+                         : std::string()) +
+        ")");
+  if (bounds.continuous > 0) {
+    summary.continuous_lower_bound = bounds.continuous;
+    // Grid layouts are continuous layouts: the bound holds for the grid too.
+    summary.lower_bound = std::max(summary.lower_bound, bounds.continuous);
+  }
+  for (std::string& note : bounds.notes) summary.notes.push_back(std::move(note));
+  summary.optimal_for_grid = summary.lower_bound >= summary.cameras;
 
   layout.metadata.method = "setcover";
   layout.metadata.seed = options.seed;

@@ -5,7 +5,10 @@ vantage_test(planning_tests
     objectives_test.cpp
     paper_pso_test.cpp
     refine_test.cpp
-  LIBS vantage::planning vantage::report nlohmann_json::nlohmann_json)
+    refine_surrogate_test.cpp
+  LIBS vantage::planning vantage::report nlohmann_json::nlohmann_json TBB::tbb)
+# refine_surrogate_test reaches the surrogate's private header (planning/src).
+target_include_directories(planning_tests PRIVATE ${PROJECT_SOURCE_DIR}/planning/src)
 # Set-cover planner tests (candidates, set cover, relaxed bound, planner).
 vantage_test(planning_setcover_tests
   SOURCES

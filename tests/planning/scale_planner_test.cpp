@@ -152,6 +152,43 @@ TEST(SelectByRowGeneration, CornerSceneFullCoverAndDeterministic) {
   EXPECT_EQ(a.rows, b.rows);
 }
 
+// The final bound handed to the caller (defer_final_bound) is the one the
+// selection would have computed itself: same cover, same rows, same bound,
+// and never above the exhaustive optimum. The exact ILP is off so that the
+// final bound is needed.
+TEST(SelectByRowGeneration, DeferredFinalBoundEqualsTheInlineOne) {
+  int deferred = 0;
+  for (uint64_t seed = 40; seed < 90; ++seed) {
+    const Instance in = MakeInstance(testing::RandomTinyScene(seed), TinyGrid(), 1);
+    const int optimum = Exhaustive(in.sets, in.need, 4);
+    if (optimum > 4) continue;
+    layout::StopToken stop;
+    RowGenerationOptions o = Quick(1);
+    o.exact_max_nnz = 0;
+    o.early_bound_max_nnz = 0;  // no bound during the rounds either
+    const RowGenerationResult inline_bound =
+        SelectByRowGeneration(in.engine, in.poses, o, stop);
+    o.defer_final_bound = true;
+    const RowGenerationResult r = SelectByRowGeneration(in.engine, in.poses, o, stop);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    EXPECT_FALSE(inline_bound.final_bound);  // computed inside
+    ASSERT_TRUE(r.full);
+    EXPECT_EQ(r.chosen, inline_bound.chosen);
+    EXPECT_EQ(r.rows, inline_bound.rows);
+    EXPECT_LE(r.lower_bound, inline_bound.lower_bound);
+    if (!r.final_bound) {
+      EXPECT_EQ(r.lower_bound, inline_bound.lower_bound);
+      continue;
+    }
+    const FinalBoundResult b = r.final_bound([] { return false; });
+    EXPECT_EQ(b.lower_bound, inline_bound.lower_bound);
+    EXPECT_GE(b.lower_bound, r.lower_bound);
+    EXPECT_LE(b.lower_bound, optimum);
+    ++deferred;
+  }
+  EXPECT_GE(deferred, 4);
+}
+
 TEST(SelectByRowGeneration, StopsAtOnceWhenStopped) {
   const Instance in = MakeInstance(testing::CornerScene(), TinyGrid(), 1);
   layout::StopToken stop;

@@ -15,7 +15,8 @@
 //               (m) of P to camera c's FOV planes (occluded: -inf), M(P) its k-th
 //               largest over cameras, sigma(t) = (1 + t / sqrt(1 + t^2)) / 2,
 //               w = sigmoid_width_m and w_c = coverage_width_m (the second sum
-//               is a smoothed uncovered count);
+//               is a smoothed uncovered count); both sigmoids are rescaled to
+//               reach 0 at m = -cutoff_widths * w (see cutoff_widths);
 //   kMinMargin: the soft minimum -t log sum_P exp(-M(P) / t), t = margin_softness_m.
 // Every evaluation is also checked on the exact model (CoverageEngine rule); the
 // result is the best exactly-feasible point seen, and a change is accepted only if
@@ -60,6 +61,12 @@ struct RefineOptions {
   double coverage_weight = 200.0;    // weight of the kSumN coverage penalty
   double coverage_width_m = 0.001;   // w_c of the kSumN coverage penalty, m
   double margin_softness_m = 0.005;  // t of the kMinMargin soft minimum, m
+  // kSumN: a camera-point margin at or below -cutoff_widths * sigmoid_width_m
+  // (default 20 widths, 1 m) adds exactly nothing to the surrogate (its
+  // sigmoid is rescaled to reach 0 there; sigma(-20) is 6e-4 unscaled), so each
+  // camera skips the point tiles it cannot bring within that distance
+  // (refine_surrogate.hpp). > 0; +inf = the unscaled sigmoid, no skipping.
+  double cutoff_widths = 20.0;
   // The paper's final step after NLopt; default on for kSumN. For kMinMargin it
   // would trade margin for sum n, so it is skipped there unless forced.
   bool final_step = true;

@@ -108,6 +108,11 @@ struct RowGenerationOptions {
   // against 95 in 30 s, docs/performance.md session 8).
   size_t large_bound_nnz = 100'000'000;
   double large_bound_time_limit_s = 25.0;
+  // Hand the final bound of R to the caller instead of computing it before
+  // returning (RowGenerationResult::final_bound): the count is settled by
+  // then, so the caller can run the bound alongside other work (the planner
+  // runs it next to the refinement).
+  bool defer_final_bound = false;
   // Compute the bound before the local search (so that it can stop there)
   // when the reduced problem has at most this many nonzeros: on the first
   // search, then whenever R has grown by early_bound_regrowth (>= 0) since
@@ -162,6 +167,20 @@ struct RowGenerationOptions {
   std::string validate() const;   // empty = OK
 };
 
+// What the final bound found: a proven lower bound of the grid (at least the
+// selection's own) and how ("lp", "lagrangian"; empty if it did not raise it).
+struct FinalBoundResult {
+  int lower_bound = 0;
+  std::string method;
+  bool time_limited = false;
+};
+// The final bound as a job (RowGenerationOptions::defer_final_bound): call it
+// once, from any thread; it owns the restricted problem it bounds and uses at
+// most the pricing threads of the search and its own time limit.
+// should_stop: polled between its rounds (true: stop with the bound so far).
+using FinalBoundJob =
+    std::function<FinalBoundResult(const std::function<bool()>& should_stop)>;
+
 struct RowGenerationResult {
   // Candidate indices (ascending) of the best full cover: every point covered
   // min(k, #candidates seeing it) times. Empty only when stopped before a first
@@ -186,6 +205,10 @@ struct RowGenerationResult {
   bool stopped = false;       // the stop token fired
   size_t peak_bytes = 0;      // largest memory estimate of a round
   double seconds = 0.0;
+  // With defer_final_bound: the final bound still to run; null when none is
+  // needed (the ILP solved R, the cover meets the bound, stopped, nothing
+  // searched). lower_bound above is then the bound before it.
+  FinalBoundJob final_bound;
 };
 
 // Memory the selection needs for `rows` rows at `nnz` restricted nonzeros over
