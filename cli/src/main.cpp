@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "signals.hpp"
 #include "vantage/errors.hpp"
 #include "verbs.hpp"
 
@@ -37,6 +38,8 @@ int CheckedStdout(int code) {
 
 int main(int argc, char** argv) {
   using namespace vantage::cli;
+  // Before any other thread exists (see signals.hpp).
+  InstallSignalThread();
   CLI::App app{"vantage: plan depth-camera layouts and run the fused tracker"};
   app.set_version_flag("--version", std::string("vantage ") + VANTAGE_VERSION);
   app.require_subcommand(1);

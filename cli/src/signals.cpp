@@ -1,54 +1,84 @@
 #include "signals.hpp"
 
+#include <pthread.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
+#include <mutex>
+#include <thread>
 
 namespace vantage::cli {
 namespace {
 
 std::atomic<layout::StopToken*> g_stop{nullptr};
 std::atomic<int> g_count{0};
-struct sigaction g_previous_int;
-struct sigaction g_previous_term;
 
-// Async-signal-safe: lock-free atomics, write(2) and _exit(2) only.
-// SIGTERM (kill, a service manager, a CI timeout) stops as gracefully as SIGINT.
-void OnSigint(int signal) {
+void Say(const char* text, size_t size) {
+  [[maybe_unused]] ssize_t w = write(2, text, size);
+}
+
+// One SIGINT or SIGTERM (SIGTERM: kill, a service manager, a CI timeout; it
+// stops as gracefully as SIGINT). Inside a scope the first asks it to stop and
+// a second exits at once; outside any scope it ends the process the way the
+// signal's default action would.
+void Deliver(int signal) {
+  layout::StopToken* stop = g_stop.load();
   const int n = g_count.fetch_add(1) + 1;
-  if (n == 1) {
-    if (layout::StopToken* stop = g_stop.load()) stop->RequestStop();
+  if (stop != nullptr && n == 1) {
+    stop->RequestStop();
     static const char msg[] =
         "\nvantage: stopping (keeping the best complete result); Ctrl-C again to "
         "quit now\n";
-    [[maybe_unused]] ssize_t w = write(2, msg, sizeof msg - 1);
-  } else {
+    Say(msg, sizeof msg - 1);
+    return;
+  }
+  if (stop != nullptr) {
     static const char msg[] = "\nvantage: interrupted\n";
-    [[maybe_unused]] ssize_t w = write(2, msg, sizeof msg - 1);
+    Say(msg, sizeof msg - 1);
     _exit(128 + signal);
   }
+  std::signal(signal, SIG_DFL);
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, signal);
+  pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+  raise(signal);
+  _exit(128 + signal);
+}
+
+sigset_t StopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
 }
 
 }  // namespace
 
-ScopedStopOnSigint::ScopedStopOnSigint(layout::StopToken* stop) {
-  static_assert(std::atomic<layout::StopToken*>::is_always_lock_free);
-  g_count.store(0);
-  g_stop.store(stop);
-  struct sigaction action {};
-  action.sa_handler = OnSigint;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &action, &g_previous_int);
-  sigaction(SIGTERM, &action, &g_previous_term);
+void InstallSignalThread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const sigset_t set = StopSignals();
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread([set] {
+      for (;;) {
+        int signal = 0;
+        if (sigwait(&set, &signal) == 0) Deliver(signal);
+      }
+    }).detach();
+  });
 }
 
-ScopedStopOnSigint::~ScopedStopOnSigint() {
-  sigaction(SIGINT, &g_previous_int, nullptr);
-  sigaction(SIGTERM, &g_previous_term, nullptr);
-  g_stop.store(nullptr);
+ScopedStopOnSigint::ScopedStopOnSigint(layout::StopToken* stop) {
+  static_assert(std::atomic<layout::StopToken*>::is_always_lock_free);
+  InstallSignalThread();
+  g_count.store(0);
+  g_stop.store(stop);
 }
+
+ScopedStopOnSigint::~ScopedStopOnSigint() { g_stop.store(nullptr); }
 
 bool ScopedStopOnSigint::interrupted() { return g_count.load() > 0; }
 

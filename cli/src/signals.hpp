@@ -7,9 +7,18 @@
 
 namespace vantage::cli {
 
-// Installs the SIGINT and SIGTERM handler for the lifetime of the object, forwarding to
-// `stop` (which must outlive it); restores the previous handler afterwards.
-// One at a time (a process-wide resource).
+// SIGINT and SIGTERM are taken by one thread of their own (sigwait): main()
+// calls this first, so that every thread started later inherits the blocked
+// signals. A library that installs its own handler (COIN-OR Clp and CBC call
+// signal(SIGINT, ...) around their solves, possibly on several threads at
+// once) then cannot swallow a Ctrl-C or leave its handler behind. Idempotent;
+// outside a ScopedStopOnSigint a signal ends the process as its default
+// action would.
+void InstallSignalThread();
+
+// Forwards SIGINT and SIGTERM to `stop` (which must outlive it) for the lifetime of the
+// object (installing the signal thread if main() did not). One at a time (a
+// process-wide resource).
 class ScopedStopOnSigint {
  public:
   explicit ScopedStopOnSigint(layout::StopToken* stop);

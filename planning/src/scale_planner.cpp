@@ -662,6 +662,11 @@ RowGenerationResult RowGenerator::Run() {
       if (!GrowRows(&next)) break;
       next.clear();
     }
+    if (round == 0 && o_.on_first_rows) {
+      std::vector<int> demand(problem_.num_rows);
+      for (uint32_t r = 0; r < problem_.num_rows; ++r) demand[r] = problem_.Demand(r);
+      o_.on_first_rows(row_points_, demand, result_.peak_bytes);
+    }
     const size_t num_cols = poses_.size();
     {
       const SparseCover& problem = problem_;

@@ -98,11 +98,12 @@ Selection SelectDense(const SetCoverProblem& problem, const SetCoverPlanOptions&
   return sel;
 }
 
-template <typename Sink>
+template <typename Sink, typename RowsSink>
 Selection SelectRows(const coverage::CoverageEngine& engine,
                      const std::vector<geometry::Pose>& poses, int k,
                      const SetCoverPlanOptions& options, const StopToken& stop,
-                     const ProgressSink& report, const Sink& checkpoint) {
+                     const ProgressSink& report, const Sink& checkpoint,
+                     const RowsSink& on_first_rows) {
   RowGenerationOptions rg = options.selection;
   if (options.memory_limit_bytes > 0) {
     const size_t fixed = FixedPlanMemory(engine.roi(), poses.size());
@@ -115,6 +116,7 @@ Selection SelectRows(const coverage::CoverageEngine& engine,
   rg.time_limit_s = options.ilp_time_limit_s;
   rg.threads = options.threads;
   rg.defer_final_bound = true;
+  rg.on_first_rows = on_first_rows;
   RowGenerationResult r = SelectByRowGeneration(
       engine, poses, rg, stop, report,
       [&](const std::vector<uint32_t>& chosen) { checkpoint(chosen); });
@@ -259,6 +261,101 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     partial.metadata.notes = "checkpoint: grid selection in progress";
     checkpoint(partial);
   };
+  // 3. Bounds (they never change the layout): the final LP/Lagrangian bound
+  // of the selection's restricted problem (point mode) and the continuous
+  // bound. In point mode the continuous bound starts on a thread of its own
+  // as soon as the selection has its first rows (a bound over a subset of the
+  // points holds for all), and the final grid bound runs on another next to
+  // the refinement. The threads write only their own fields of `bounds`,
+  // merged after the joins, and never call the progress sink (whose contract
+  // is the calling thread).
+  struct Bounds {
+    int grid = 0;
+    std::string grid_method;
+    double grid_seconds = 0.0;
+    bool grid_time_limited = false;
+    bool ran_grid = false;
+    int continuous = 0;
+    std::vector<std::string> notes;  // the continuous bound's
+  } bounds;
+  const bool continuous = options.continuous_bound && scene.surfaces.empty();
+  // Mounting surfaces: the continuous bound's state cells cover the rails only,
+  // so it would not bound the problem.
+  if (options.continuous_bound && !scene.surfaces.empty())
+    summary.notes.push_back(
+        "continuous bound skipped: it covers rail states only and the scene has "
+        "mounting surfaces (the grid's ILP bound still holds for the grid)");
+  ContinuousBoundOptions bo;
+  bo.cells = options.cells;
+  if (bo.cells.s_step_m <= 0.0) bo.cells.s_step_m = options.grid.s_step_m;
+  if (bo.cells.pitch_step_rad <= 0.0)
+    bo.cells.pitch_step_rad = options.grid.pitch_step_rad;
+  if (bo.cells.yaw_step_rad <= 0.0) bo.cells.yaw_step_rad = options.grid.yaw_step_rad;
+  if (horizontal) bo.cells.single_pitch = true;
+  bo.cover.seed = options.seed;
+  bo.cover.time_limit_s = options.bound_time_limit_s;
+  bo.threads = options.threads;
+  size_t continuous_bytes = 0;    // the continuous bound's peak estimate
+  bool continuous_early = false;  // it runs next to the selection
+  // Point mode: sparse relaxed sets over the rows (point ids), refined where
+  // the relaxed cover needs it. known_cover: a full cover's size (0: none yet).
+  auto point_continuous_bound = [&](const std::vector<uint32_t>& rows,
+                                    const std::vector<int>& demand, int known_cover) {
+    AdaptiveBoundOptions ao;
+    ao.s_step_m = bo.cells.s_step_m;
+    ao.pitch_step_rad = bo.cells.pitch_step_rad;
+    ao.yaw_step_rad = bo.cells.yaw_step_rad;
+    if (candidates.size() > options.coarse_bound_candidates) {
+      // Big rooms: cells twice the grid's steps keep the first round short.
+      ao.s_step_m *= 2.0;
+      ao.pitch_step_rad *= 2.0;
+      ao.yaw_step_rad *= 2.0;
+    }
+    ao.time_limit_s = options.bound_time_limit_s;
+    ao.known_upper_bound = known_cover;
+    ao.threads = options.threads;
+    const ContinuousBoundResult cb = ComputeAdaptiveContinuousBound(
+        scene, fov, roi, rows, demand, ao, [&] { return stop.stop_requested(); });
+    continuous_bytes = cb.peak_bytes;
+    if (!cb.valid) return;
+    bounds.continuous = cb.bound;
+    bounds.notes.push_back("continuous bound over " + std::to_string(cb.cells) +
+                           " state cells (" + std::to_string(cb.refinements) +
+                           " refinements, " + std::to_string(cb.initial_cells) +
+                           " at first) and " + std::to_string(rows.size()) +
+                           " of the selection's rows");
+  };
+  // Every bound thread: its exception is rethrown after the join; the
+  // joiners (declared after everything the threads use) join on every way
+  // out of this function.
+  std::exception_ptr continuous_error, grid_error;
+  std::thread continuous_thread, grid_thread;
+  struct Joiner {
+    std::thread& thread;
+    ~Joiner() {
+      if (thread.joinable()) thread.join();
+    }
+  } join_continuous{continuous_thread}, join_grid{grid_thread};
+  // Next to the selection only when the memory limit leaves room for both:
+  // the relaxed sets can take as much as the selection's rows again (measured:
+  // 1.6 x on the 10 x 10 room, 0.14 x on the hall), so the limit must be at
+  // least 4 x what the selection needs so far; otherwise after it.
+  auto on_first_rows = [&](const std::vector<uint32_t>& rows,
+                           const std::vector<int>& demand, size_t selection_bytes) {
+    if (!continuous || continuous_thread.joinable() || stop.stop_requested()) return;
+    if (options.memory_limit_bytes > 0 &&
+        options.memory_limit_bytes / 4 < fixed_bytes + selection_bytes)
+      return;
+    continuous_early = true;
+    continuous_thread = std::thread([&, rows, demand] {
+      try {
+        point_continuous_bound(rows, demand, 0);
+      } catch (...) {
+        continuous_error = std::current_exception();
+      }
+    });
+  };
+
   Selection sel;
   if (face) {
     problem.columns =
@@ -268,7 +365,8 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
       return StoppedBeforeCover(summary, t0);
     sel = SelectDense(problem, options, stop, report, checkpoint_cover);
   } else {
-    sel = SelectRows(engine, poses, k, options, stop, report, checkpoint_cover);
+    sel = SelectRows(engine, poses, k, options, stop, report, checkpoint_cover,
+                     on_first_rows);
     if (sel.chosen.empty() && sel.stopped) return StoppedBeforeCover(summary, t0);
   }
   summary.uncoverable = sel.uncoverable;
@@ -281,105 +379,52 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   best_bound = sel.lower_bound;
   best_uncovered = 0;
   bool stopped = sel.stopped;
-
-  // 3. Bounds: the final LP/Lagrangian bound of the selection's restricted
-  // problem (point mode), then the continuous bound. Neither changes the
-  // layout, so when the refinement runs they run on a thread of their own next
-  // to it (and the re-check); they write only `bounds`, merged after the join,
-  // and never call the progress sink (whose contract is the calling thread).
-  struct Bounds {
-    int grid = 0;
-    std::string grid_method;
-    double grid_seconds = 0.0;
-    bool grid_time_limited = false;
-    bool ran_grid = false;
-    int continuous = 0;
-    std::vector<std::string> notes;
-  } bounds;
   bounds.grid = sel.lower_bound;
   bounds.grid_method = sel.bound_method;
-  const bool continuous = options.continuous_bound && scene.surfaces.empty();
-  // Mounting surfaces: the continuous bound's state cells cover the rails only,
-  // so it would not bound the problem.
-  if (options.continuous_bound && !scene.surfaces.empty())
-    summary.notes.push_back(
-        "continuous bound skipped: it covers rail states only and the scene has "
-        "mounting surfaces (the grid's ILP bound still holds for the grid)");
-  auto run_bounds = [&](const ProgressSink& bound_report) {
-    if (sel.final_bound && !stop.stop_requested()) {
-      const auto start = Clock::now();
-      const FinalBoundResult b = sel.final_bound([&] { return stop.stop_requested(); });
-      bounds.ran_grid = true;
-      bounds.grid_seconds = SecondsSince(start);
-      bounds.grid_time_limited = b.time_limited;
-      if (b.lower_bound > bounds.grid) {
-        bounds.grid = b.lower_bound;
-        bounds.grid_method = b.method;
-      }
-      sel.final_bound = nullptr;  // frees the restricted problem
-    }
-    if (!continuous || stop.stop_requested()) return;
-    ContinuousBoundOptions bo;
-    bo.cells = options.cells;
-    if (bo.cells.s_step_m <= 0.0) bo.cells.s_step_m = options.grid.s_step_m;
-    if (bo.cells.pitch_step_rad <= 0.0)
-      bo.cells.pitch_step_rad = options.grid.pitch_step_rad;
-    if (bo.cells.yaw_step_rad <= 0.0) bo.cells.yaw_step_rad = options.grid.yaw_step_rad;
-    if (horizontal) bo.cells.single_pitch = true;
-    bo.cover.seed = options.seed;
-    bo.cover.time_limit_s = options.bound_time_limit_s;
+
+  // Face mode: the continuous bound now, on this thread.
+  if (face && continuous && !stop.stop_requested()) {
+    phase("bound");
+    BoundElements be;
+    be.faces = &faces;
+    be.face_max_angle_rad = face_angle;
+    be.face_test = options.face_test;
     bo.known_upper_bound = summary.cameras;
     // The rows that pinned down the grid optimum are good rows for the
     // relaxed cover too (same elements, larger sets).
     bo.cover.row_hint = sel.final_rows;
-    bo.threads = options.threads;
-    BoundElements be;
-    if (face) {
-      be.faces = &faces;
-      be.face_max_angle_rad = face_angle;
-      be.face_test = options.face_test;
+    const ContinuousBound cb =
+        ComputeContinuousBound(scene, fov, be, sel.bound_demand, bo, &stop, report);
+    if (cb.valid) {
+      bounds.continuous = cb.bound;
+      bounds.notes.push_back(
+          "continuous bound over " + std::to_string(cb.cells) +
+          " state cells (radii <= " + Fixed(geometry::RadToDeg(cb.max_rotation_rad), 2) +
+          " deg, " + Fixed(cb.max_translation_m, 3) + " m); relaxed cover " +
+          std::to_string(cb.relaxed_cover) + (cb.ilp_optimal ? " (optimal)" : ""));
     }
-    if (face) {
-      const ContinuousBound cb = ComputeContinuousBound(scene, fov, be, sel.bound_demand,
-                                                        bo, &stop, bound_report);
-      if (cb.valid) {
-        bounds.continuous = cb.bound;
-        bounds.notes.push_back("continuous bound over " + std::to_string(cb.cells) +
-                               " state cells (radii <= " +
-                               Fixed(geometry::RadToDeg(cb.max_rotation_rad), 2) +
-                               " deg, " + Fixed(cb.max_translation_m, 3) +
-                               " m); relaxed cover " + std::to_string(cb.relaxed_cover) +
-                               (cb.ilp_optimal ? " (optimal)" : ""));
-      }
-    } else {
-      // Point mode: sparse relaxed sets over the selection's rows (a bound
-      // over a subset of the points holds for all), refined where the relaxed
-      // cover needs it.
-      AdaptiveBoundOptions ao;
-      ao.s_step_m = bo.cells.s_step_m;
-      ao.pitch_step_rad = bo.cells.pitch_step_rad;
-      ao.yaw_step_rad = bo.cells.yaw_step_rad;
-      if (candidates.size() > options.coarse_bound_candidates) {
-        // Big rooms: cells twice the grid's steps keep the first round short.
-        ao.s_step_m *= 2.0;
-        ao.pitch_step_rad *= 2.0;
-        ao.yaw_step_rad *= 2.0;
-      }
-      ao.time_limit_s = options.bound_time_limit_s;
-      ao.known_upper_bound = summary.cameras;
-      ao.threads = options.threads;
-      const ContinuousBoundResult cb = ComputeAdaptiveContinuousBound(
-          scene, fov, roi, sel.bound_points, sel.bound_demand, ao,
-          [&] { return stop.stop_requested(); });
-      if (cb.valid) {
-        bounds.continuous = cb.bound;
-        bounds.notes.push_back("continuous bound over " + std::to_string(cb.cells) +
-                               " state cells (" + std::to_string(cb.refinements) +
-                               " refinements, " + std::to_string(cb.initial_cells) +
-                               " at first) and the selection's " +
-                               std::to_string(sel.bound_points.size()) + " rows");
-      }
+  }
+  // Point mode, not started next to the selection (memory, or no first
+  // round): on the final rows, after the final grid bound (whose restricted
+  // problem is freed by then).
+  const bool continuous_late = !face && continuous && !continuous_early &&
+                               !stop.stop_requested() && !sel.bound_points.empty();
+  auto run_grid_bound = [&] {
+    const auto start = Clock::now();
+    const FinalBoundResult b = sel.final_bound([&] { return stop.stop_requested(); });
+    bounds.ran_grid = true;
+    bounds.grid_seconds = SecondsSince(start);
+    bounds.grid_time_limited = b.time_limited;
+    if (b.lower_bound > bounds.grid) {
+      bounds.grid = b.lower_bound;
+      bounds.grid_method = b.method;
     }
+    sel.final_bound = nullptr;  // frees the restricted problem
+  };
+  auto run_late_bounds = [&] {
+    if (sel.final_bound && !stop.stop_requested()) run_grid_bound();
+    if (continuous_late && !stop.stop_requested())
+      point_continuous_bound(sel.bound_points, sel.bound_demand, summary.cameras);
   };
 
   // 4. Refinement (point mode, everything coverable, a full cover; not beyond
@@ -394,36 +439,29 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   const bool refine = !face && options.refine && refine_fits &&
                       summary.uncoverable == 0 && !stop.stop_requested() &&
                       !layout.cameras.empty();
-  const bool any_bound = sel.final_bound != nullptr || continuous;
-  if (any_bound) phase("bound");
-  std::exception_ptr bound_error;
-  std::thread bound_thread;
-  if (refine && any_bound) {
-    bound_thread = std::thread([&] {
+  const bool late_bounds =
+      (sel.final_bound != nullptr || continuous_late) && !stop.stop_requested();
+  if (late_bounds && refine) {
+    phase("bound");
+    grid_thread = std::thread([&] {
       try {
-        run_bounds(ProgressSink{});
+        run_late_bounds();
       } catch (...) {
-        bound_error = std::current_exception();
+        grid_error = std::current_exception();
       }
     });
-  } else if (any_bound) {
-    run_bounds(report);
+  } else if (late_bounds) {
+    phase("bound");
+    run_late_bounds();
   }
-  // Joins the bound thread on every way out of this scope (an exception too).
-  struct Joiner {
-    std::thread& thread;
-    ~Joiner() {
-      if (thread.joinable()) thread.join();
-    }
-  } joiner{bound_thread};
   if (refine) {
     phase("refine");
     RefineOptions ro = options.refine_options;
     ro.seed = options.seed;
     ro.threads = options.threads;
-    // Next to the bounds' thread: one core fewer (the result does not depend
+    // Next to a bound's thread: one core fewer (the result does not depend
     // on the thread count, refine.hpp).
-    if (bound_thread.joinable() && ro.threads == 0)
+    if ((grid_thread.joinable() || continuous_thread.joinable()) && ro.threads == 0)
       ro.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
     // RefineLayout keeps the scene's k: hand it the k this plan is for.
     geometry::Scene scene_k = scene;
@@ -466,12 +504,12 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     summary.min_margin_deg = margin.min_margin_deg;
   }
 
-  // The bounds, joined here when they ran next to the refinement.
-  if (bound_thread.joinable()) {
-    phase("bound");
-    bound_thread.join();
-  }
-  if (bound_error) std::rethrow_exception(bound_error);
+  // The bounds, joined here when they ran on threads of their own.
+  if (grid_thread.joinable() || continuous_thread.joinable()) phase("bound");
+  if (grid_thread.joinable()) grid_thread.join();
+  if (continuous_thread.joinable()) continuous_thread.join();
+  if (grid_error) std::rethrow_exception(grid_error);
+  if (continuous_error) std::rethrow_exception(continuous_error);
   if (stop.stop_requested()) stopped = true;
   summary.lower_bound = std::max(summary.lower_bound, bounds.grid);
   if (!face)
@@ -489,6 +527,12 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   }
   for (std::string& note : bounds.notes) summary.notes.push_back(std::move(note));
   summary.optimal_for_grid = summary.lower_bound >= summary.cameras;
+  // Next to the selection, the relaxed sets add to its peak; after it, they
+  // replace it.
+  summary.memory_estimate_bytes =
+      continuous_early
+          ? summary.memory_estimate_bytes + continuous_bytes
+          : std::max(summary.memory_estimate_bytes, fixed_bytes + continuous_bytes);
 
   layout.metadata.method = "setcover";
   layout.metadata.seed = options.seed;

@@ -113,6 +113,14 @@ struct RowGenerationOptions {
   // then, so the caller can run the bound alongside other work (the planner
   // runs it next to the refinement).
   bool defer_final_bound = false;
+  // Called once, from the calling thread, when R's first rows and their
+  // (capped) demand exist, before the first search: a bound over a subset of
+  // the points holds for all, so the caller may start one on them while the
+  // selection runs (the planner's continuous bound). Also given: the
+  // selection's memory estimate so far (bytes, as peak_bytes). Null = none.
+  std::function<void(const std::vector<uint32_t>& rows, const std::vector<int>& demand,
+                     size_t selection_bytes)>
+      on_first_rows;
   // Compute the bound before the local search (so that it can stop there)
   // when the reduced problem has at most this many nonzeros: on the first
   // search, then whenever R has grown by early_bound_regrowth (>= 0) since
