@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "bounds_check.hpp"
 #include "set_cover_test_scenes.hpp"
 #include "vantage/coverage/engine.hpp"
@@ -104,6 +106,41 @@ TEST(SetCoverPlanner, LayoutPassesTheCheckWithZeroUncovered) {
   EXPECT_EQ(ev.report.uncovered, 0u);
   EXPECT_EQ(ev.report.sum_n, s.sum_n);
   EXPECT_GT(s.min_margin_m, 0.0);
+}
+
+// The bounds run on threads of their own next to the refinement: a stop
+// during the refinement reaches them too (the plan returns, stopped, with its
+// complete layout), and the progress sink is only ever called from the
+// planner's thread (its contract).
+TEST(SetCoverPlanner, StopDuringTheRefinementKeepsACompleteLayout) {
+  const geometry::Scene scene = testing::CornerScene();
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  SetCoverPlanOptions o = TinyOptions();
+  o.grid.s_step_m = 0.3;
+  o.grid.pitch_step_rad = DegToRad(10);
+  o.grid.yaw_step_rad = DegToRad(10);
+  o.refine = true;
+  o.bound_time_limit_s = 600;
+  StopToken stop;
+  const std::thread::id planner_thread = std::this_thread::get_id();
+  int calls = 0, other_thread_calls = 0;
+  bool saw_refine = false;
+  const PlanSummary s = PlanSetCover(scene, engine, o, stop, [&](const Progress& p) {
+    ++calls;
+    if (std::this_thread::get_id() != planner_thread) ++other_thread_calls;
+    if (p.phase == "refine" && !saw_refine) {
+      saw_refine = true;
+      stop.RequestStop();
+    }
+  });
+  ASSERT_TRUE(saw_refine);
+  EXPECT_GT(calls, 0);
+  EXPECT_EQ(other_thread_calls, 0);
+  EXPECT_EQ(s.status, PlanSummary::Status::kStopped);
+  EXPECT_EQ(s.uncovered, 0u);
+  EXPECT_LE(s.lower_bound, s.cameras);
+  const Evaluation ev = EvaluateLayout(scene, s.layout);
+  EXPECT_TRUE(ev.all_k_covered());
 }
 
 TEST(SetCoverPlanner, KCoverageIsARequirement) {
