@@ -328,6 +328,12 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   // Every bound thread: its exception is rethrown after the join; the
   // joiners (declared after everything the threads use) join on every way
   // out of this function.
+  // Threads for the bounds only where the plan may use more than one
+  // (--threads 1 means one; a one-core machine gains nothing).
+  const int plan_threads = options.threads > 0
+                               ? options.threads
+                               : static_cast<int>(std::thread::hardware_concurrency());
+  const bool bound_threads = plan_threads > 1;
   std::exception_ptr continuous_error, grid_error;
   std::thread continuous_thread, grid_thread;
   struct Joiner {
@@ -342,7 +348,9 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   // least 4 x what the selection needs so far; otherwise after it.
   auto on_first_rows = [&](const std::vector<uint32_t>& rows,
                            const std::vector<int>& demand, size_t selection_bytes) {
-    if (!continuous || continuous_thread.joinable() || stop.stop_requested()) return;
+    if (!continuous || !bound_threads || continuous_thread.joinable() ||
+        stop.stop_requested())
+      return;
     if (options.memory_limit_bytes > 0 &&
         options.memory_limit_bytes / 4 < fixed_bytes + selection_bytes)
       return;
@@ -441,7 +449,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
                       !layout.cameras.empty();
   const bool late_bounds =
       (sel.final_bound != nullptr || continuous_late) && !stop.stop_requested();
-  if (late_bounds && refine) {
+  if (late_bounds && refine && bound_threads) {
     phase("bound");
     grid_thread = std::thread([&] {
       try {
@@ -459,10 +467,10 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     RefineOptions ro = options.refine_options;
     ro.seed = options.seed;
     ro.threads = options.threads;
-    // Next to a bound's thread: one core fewer (the result does not depend
+    // Next to a bound's thread: one thread fewer (the result does not depend
     // on the thread count, refine.hpp).
-    if ((grid_thread.joinable() || continuous_thread.joinable()) && ro.threads == 0)
-      ro.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+    if (grid_thread.joinable() || continuous_thread.joinable())
+      ro.threads = std::max(1, plan_threads - 1);
     // RefineLayout keeps the scene's k: hand it the k this plan is for.
     geometry::Scene scene_k = scene;
     scene_k.requirements.k = k;

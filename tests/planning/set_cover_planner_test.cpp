@@ -143,6 +143,32 @@ TEST(SetCoverPlanner, StopDuringTheRefinementKeepsACompleteLayout) {
   EXPECT_TRUE(ev.all_k_covered());
 }
 
+// One thread (the bounds after the selection and the refinement, in turn) or
+// several (the bounds on threads of their own): the same layout and bounds.
+TEST(SetCoverPlanner, SameResultWithOneThreadOrSeveral) {
+  const geometry::Scene scene = testing::CornerScene();
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  SetCoverPlanOptions o = TinyOptions();
+  o.grid.s_step_m = 0.3;
+  o.grid.pitch_step_rad = DegToRad(10);
+  o.grid.yaw_step_rad = DegToRad(10);
+  o.refine = true;
+  o.refine_options.max_evaluations = 100;
+  o.refine_options.final.max_passes = 2;
+  StopToken stop;
+  o.threads = 1;
+  const PlanSummary one = PlanSetCover(scene, engine, o, stop);
+  o.threads = 3;
+  const PlanSummary three = PlanSetCover(scene, engine, o, stop);
+  ASSERT_EQ(one.status, PlanSummary::Status::kComplete);
+  ASSERT_EQ(three.status, PlanSummary::Status::kComplete);
+  EXPECT_EQ(ToJson(one.layout), ToJson(three.layout));
+  EXPECT_EQ(one.lower_bound, three.lower_bound);
+  EXPECT_EQ(one.continuous_lower_bound, three.continuous_lower_bound);
+  EXPECT_GT(one.continuous_lower_bound, 0);
+  EXPECT_EQ(one.sum_n, three.sum_n);
+}
+
 TEST(SetCoverPlanner, KCoverageIsARequirement) {
   const geometry::Scene scene = testing::CornerScene();
   const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
