@@ -35,6 +35,18 @@ SetCoverPlanOptions TinyOptions() {
   return o;
 }
 
+// The corner scene on a finer grid, with a short refinement.
+SetCoverPlanOptions CornerRefineOptions() {
+  SetCoverPlanOptions o = TinyOptions();
+  o.grid.s_step_m = 0.3;
+  o.grid.pitch_step_rad = DegToRad(10);
+  o.grid.yaw_step_rad = DegToRad(10);
+  o.refine = true;
+  o.refine_options.max_evaluations = 100;
+  o.refine_options.final.max_passes = 2;
+  return o;
+}
+
 struct Reference {
   std::vector<Bitset> sets;
   std::vector<int> need;  // min(k, #candidates covering the point)
@@ -84,13 +96,8 @@ TEST(SetCoverPlanner, MatchesExhaustiveSearchOnTinyScenes) {
 TEST(SetCoverPlanner, LayoutPassesTheCheckWithZeroUncovered) {
   const geometry::Scene scene = testing::CornerScene();
   const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
-  SetCoverPlanOptions o = TinyOptions();
-  o.grid.s_step_m = 0.3;
-  o.grid.pitch_step_rad = DegToRad(10);
-  o.grid.yaw_step_rad = DegToRad(10);
-  o.refine = true;  // refinement must keep full coverage
-  o.refine_options.max_evaluations = 100;
-  o.refine_options.final.max_passes = 2;
+  // Refinement on: it must keep full coverage.
+  const SetCoverPlanOptions o = CornerRefineOptions();
   StopToken stop;
   const PlanSummary s = PlanSetCover(scene, engine, o, stop);
   ASSERT_EQ(s.status, PlanSummary::Status::kComplete) << s.notes.size();
@@ -115,11 +122,7 @@ TEST(SetCoverPlanner, LayoutPassesTheCheckWithZeroUncovered) {
 TEST(SetCoverPlanner, StopDuringTheRefinementKeepsACompleteLayout) {
   const geometry::Scene scene = testing::CornerScene();
   const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
-  SetCoverPlanOptions o = TinyOptions();
-  o.grid.s_step_m = 0.3;
-  o.grid.pitch_step_rad = DegToRad(10);
-  o.grid.yaw_step_rad = DegToRad(10);
-  o.refine = true;
+  SetCoverPlanOptions o = CornerRefineOptions();
   o.bound_time_limit_s = 600;
   StopToken stop;
   const std::thread::id planner_thread = std::this_thread::get_id();
@@ -148,13 +151,7 @@ TEST(SetCoverPlanner, StopDuringTheRefinementKeepsACompleteLayout) {
 TEST(SetCoverPlanner, SameResultWithOneThreadOrSeveral) {
   const geometry::Scene scene = testing::CornerScene();
   const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
-  SetCoverPlanOptions o = TinyOptions();
-  o.grid.s_step_m = 0.3;
-  o.grid.pitch_step_rad = DegToRad(10);
-  o.grid.yaw_step_rad = DegToRad(10);
-  o.refine = true;
-  o.refine_options.max_evaluations = 100;
-  o.refine_options.final.max_passes = 2;
+  SetCoverPlanOptions o = CornerRefineOptions();
   StopToken stop;
   o.threads = 1;
   const PlanSummary one = PlanSetCover(scene, engine, o, stop);
@@ -347,13 +344,10 @@ TEST(SetCoverPlanner, RefinementKeepsPerRailBounds) {
   const geometry::StateBounds rail = testing::WithAngles(scene.bounds, 28, 34, -15, 15);
   scene.rail_bounds = {rail};
   const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
-  SetCoverPlanOptions o = TinyOptions();
-  o.grid.s_step_m = 0.3;
+  SetCoverPlanOptions o = CornerRefineOptions();
   o.grid.pitch_step_rad = DegToRad(3);
   o.grid.yaw_step_rad = DegToRad(5);
-  o.refine = true;
   o.refine_options.max_evaluations = 150;
-  o.refine_options.final.max_passes = 2;
   StopToken stop;
   const PlanSummary s = PlanSetCover(scene, engine, o, stop);
   ASSERT_GT(s.cameras, 0);
