@@ -1,6 +1,7 @@
 #include "vantage/planning/set_cover_planner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -278,6 +279,13 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     int continuous = 0;
     std::vector<std::string> notes;  // the continuous bound's
   } bounds;
+  // Set when this function leaves with bound threads still running (an
+  // exception, an early return): they stop at once instead of using up their
+  // budgets before the way out can join them.
+  std::atomic<bool> abandon_bounds{false};
+  auto bounds_should_stop = [&] {
+    return stop.stop_requested() || abandon_bounds.load();
+  };
   const bool continuous = options.continuous_bound && scene.surfaces.empty();
   // Mounting surfaces: the continuous bound's state cells cover the rails only,
   // so it would not bound the problem.
@@ -315,7 +323,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     ao.known_upper_bound = known_cover;
     ao.threads = options.threads;
     const ContinuousBoundResult cb = ComputeAdaptiveContinuousBound(
-        scene, fov, roi, rows, demand, ao, [&] { return stop.stop_requested(); });
+        scene, fov, roi, rows, demand, ao, bounds_should_stop);
     continuous_bytes = cb.peak_bytes;
     if (!cb.valid) return;
     bounds.continuous = cb.bound;
@@ -326,8 +334,8 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
                            " of the selection's rows");
   };
   // Every bound thread: its exception is rethrown after the join; the
-  // joiners (declared after everything the threads use) join on every way
-  // out of this function.
+  // joiners (declared after everything the threads use) abandon and join
+  // them on every other way out of this function.
   // Threads for the bounds only where the plan may use more than one
   // (--threads 1 means one; a one-core machine gains nothing).
   const int plan_threads = options.threads > 0
@@ -338,10 +346,14 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   std::thread continuous_thread, grid_thread;
   struct Joiner {
     std::thread& thread;
+    std::atomic<bool>& abandon;
     ~Joiner() {
-      if (thread.joinable()) thread.join();
+      if (!thread.joinable()) return;
+      abandon.store(true);
+      thread.join();
     }
-  } join_continuous{continuous_thread}, join_grid{grid_thread};
+  } join_continuous{continuous_thread, abandon_bounds},
+      join_grid{grid_thread, abandon_bounds};
   // Next to the selection only when the memory limit leaves room for both:
   // the relaxed sets can take as much as the selection's rows again (measured:
   // 1.6 x on the 10 x 10 room, 0.14 x on the hall), so the limit must be at
@@ -419,7 +431,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
                                !stop.stop_requested() && !sel.bound_points.empty();
   auto run_grid_bound = [&] {
     const auto start = Clock::now();
-    const FinalBoundResult b = sel.final_bound([&] { return stop.stop_requested(); });
+    const FinalBoundResult b = sel.final_bound(bounds_should_stop);
     bounds.ran_grid = true;
     bounds.grid_seconds = SecondsSince(start);
     bounds.grid_time_limited = b.time_limited;

@@ -2,12 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "bounds_check.hpp"
 #include "set_cover_test_scenes.hpp"
 #include "vantage/coverage/engine.hpp"
 #include "vantage/coverage/face.hpp"
+#include "vantage/geometry/scene_io.hpp"
 #include "vantage/geometry/units.hpp"
 #include "vantage/layout/layout_io.hpp"
 #include "vantage/report/evaluate.hpp"
@@ -144,6 +148,27 @@ TEST(SetCoverPlanner, StopDuringTheRefinementKeepsACompleteLayout) {
   EXPECT_LE(s.lower_bound, s.cameras);
   const Evaluation ev = EvaluateLayout(scene, s.layout);
   EXPECT_TRUE(ev.all_k_covered());
+}
+
+// An exception out of the plan (here: the checkpoint sink's, on the first
+// cover) abandons the continuous bound already running next to the
+// selection instead of waiting out its budget (60 s here; on the seed lab it
+// keeps refining for over 10 s when left alone).
+TEST(SetCoverPlanner, AnExceptionAbandonsTheBoundThreads) {
+  const geometry::Scene scene = geometry::LoadScene(std::string(VANTAGE_SOURCE_DIR) +
+                                                    "/examples/seed-lab/scene.yaml");
+  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  SetCoverPlanOptions o;
+  o.bound_time_limit_s = 60;
+  o.threads = 2;
+  StopToken stop;
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THROW(PlanSetCover(scene, engine, o, stop, {},
+                            [](const Layout&) { throw std::runtime_error("disk full"); }),
+               std::runtime_error);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 8.0);
 }
 
 // One thread (the bounds after the selection and the refinement, in turn) or
