@@ -662,11 +662,10 @@ RowGenerationResult RowGenerator::Run() {
       if (!GrowRows(&next)) break;
       next.clear();
     }
-    if (round == 0 && o_.on_first_rows) {
-      std::vector<int> demand(problem_.num_rows);
-      for (uint32_t r = 0; r < problem_.num_rows; ++r) demand[r] = problem_.Demand(r);
-      o_.on_first_rows(row_points_, demand, result_.peak_bytes);
-    }
+    if (round == 0 && o_.on_first_rows)  // (rows always carry their demand)
+      o_.on_first_rows(row_points_,
+                       std::vector<int>(problem_.demand.begin(), problem_.demand.end()),
+                       result_.peak_bytes);
     const size_t num_cols = poses_.size();
     {
       const SparseCover& problem = problem_;

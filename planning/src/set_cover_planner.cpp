@@ -99,6 +99,45 @@ Selection SelectDense(const SetCoverProblem& problem, const SetCoverPlanOptions&
   return sel;
 }
 
+// A bound on a thread of its own. Join() rethrows what it threw; leaving
+// scope with it still running (an exception, an early return) sets `abandon`,
+// which the bound polls, and joins it, so the way out does not wait out the
+// bound's budget.
+class BoundThread {
+ public:
+  explicit BoundThread(std::atomic<bool>* abandon) : abandon_(abandon) {}
+  BoundThread(const BoundThread&) = delete;
+  BoundThread& operator=(const BoundThread&) = delete;
+  ~BoundThread() {
+    if (!thread_.joinable()) return;
+    abandon_->store(true);
+    thread_.join();
+  }
+  template <typename F>
+  void Start(F f) {
+    started_ = true;
+    thread_ = std::thread([this, f = std::move(f)] {
+      try {
+        f();
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+    });
+  }
+  bool started() const { return started_; }
+  bool running() const { return thread_.joinable(); }
+  void Join() {
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  std::atomic<bool>* abandon_;
+  std::thread thread_;
+  std::exception_ptr error_;
+  bool started_ = false;
+};
+
 template <typename Sink, typename RowsSink>
 Selection SelectRows(const coverage::CoverageEngine& engine,
                      const std::vector<geometry::Pose>& poses, int k,
@@ -303,8 +342,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   bo.cover.seed = options.seed;
   bo.cover.time_limit_s = options.bound_time_limit_s;
   bo.threads = options.threads;
-  size_t continuous_bytes = 0;    // the continuous bound's peak estimate
-  bool continuous_early = false;  // it runs next to the selection
+  size_t continuous_bytes = 0;  // the continuous bound's peak estimate
   // Point mode: sparse relaxed sets over the rows (point ids), refined where
   // the relaxed cover needs it. known_cover: a full cover's size (0: none yet).
   auto point_continuous_bound = [&](const std::vector<uint32_t>& rows,
@@ -333,47 +371,29 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
                            " at first) and " + std::to_string(rows.size()) +
                            " of the selection's rows");
   };
-  // Every bound thread: its exception is rethrown after the join; the
-  // joiners (declared after everything the threads use) abandon and join
-  // them on every other way out of this function.
   // Threads for the bounds only where the plan may use more than one
-  // (--threads 1 means one; a one-core machine gains nothing).
+  // (--threads 1 means one; a one-core machine gains nothing). Each is
+  // declared after everything its thread uses, so it is joined first on the
+  // way out.
   const int plan_threads = options.threads > 0
                                ? options.threads
                                : static_cast<int>(std::thread::hardware_concurrency());
   const bool bound_threads = plan_threads > 1;
-  std::exception_ptr continuous_error, grid_error;
-  std::thread continuous_thread, grid_thread;
-  struct Joiner {
-    std::thread& thread;
-    std::atomic<bool>& abandon;
-    ~Joiner() {
-      if (!thread.joinable()) return;
-      abandon.store(true);
-      thread.join();
-    }
-  } join_continuous{continuous_thread, abandon_bounds},
-      join_grid{grid_thread, abandon_bounds};
+  BoundThread continuous_thread(&abandon_bounds);  // started next to the selection
   // Next to the selection only when the memory limit leaves room for both:
   // the relaxed sets can take as much as the selection's rows again (measured:
   // 1.6 x on the 10 x 10 room, 0.14 x on the hall), so the limit must be at
   // least 4 x what the selection needs so far; otherwise after it.
   auto on_first_rows = [&](const std::vector<uint32_t>& rows,
                            const std::vector<int>& demand, size_t selection_bytes) {
-    if (!continuous || !bound_threads || continuous_thread.joinable() ||
+    if (!continuous || !bound_threads || continuous_thread.started() ||
         stop.stop_requested())
       return;
     if (options.memory_limit_bytes > 0 &&
         options.memory_limit_bytes / 4 < fixed_bytes + selection_bytes)
       return;
-    continuous_early = true;
-    continuous_thread = std::thread([&, rows, demand] {
-      try {
-        point_continuous_bound(rows, demand, 0);
-      } catch (...) {
-        continuous_error = std::current_exception();
-      }
-    });
+    continuous_thread.Start(
+        [&, rows, demand] { point_continuous_bound(rows, demand, 0); });
   };
 
   Selection sel;
@@ -427,7 +447,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   // Point mode, not started next to the selection (memory, or no first
   // round): on the final rows, after the final grid bound (whose restricted
   // problem is freed by then).
-  const bool continuous_late = !face && continuous && !continuous_early &&
+  const bool continuous_late = !face && continuous && !continuous_thread.started() &&
                                !stop.stop_requested() && !sel.bound_points.empty();
   auto run_grid_bound = [&] {
     const auto start = Clock::now();
@@ -442,8 +462,8 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     sel.final_bound = nullptr;  // frees the restricted problem
   };
   auto run_late_bounds = [&] {
-    if (sel.final_bound && !stop.stop_requested()) run_grid_bound();
-    if (continuous_late && !stop.stop_requested())
+    if (sel.final_bound && !bounds_should_stop()) run_grid_bound();
+    if (continuous_late && !bounds_should_stop())
       point_continuous_bound(sel.bound_points, sel.bound_demand, summary.cameras);
   };
 
@@ -461,18 +481,15 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
                       !layout.cameras.empty();
   const bool late_bounds =
       (sel.final_bound != nullptr || continuous_late) && !stop.stop_requested();
-  if (late_bounds && refine && bound_threads) {
+  // The bounds after the selection: declared after `sel` and the lambdas it
+  // runs, so that it is joined before they go.
+  BoundThread grid_thread(&abandon_bounds);
+  if (late_bounds) {
     phase("bound");
-    grid_thread = std::thread([&] {
-      try {
-        run_late_bounds();
-      } catch (...) {
-        grid_error = std::current_exception();
-      }
-    });
-  } else if (late_bounds) {
-    phase("bound");
-    run_late_bounds();
+    if (refine && bound_threads)
+      grid_thread.Start(run_late_bounds);
+    else
+      run_late_bounds();
   }
   if (refine) {
     phase("refine");
@@ -481,7 +498,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
     ro.threads = options.threads;
     // Next to a bound's thread: one thread fewer (the result does not depend
     // on the thread count, refine.hpp).
-    if (grid_thread.joinable() || continuous_thread.joinable())
+    if (grid_thread.running() || continuous_thread.running())
       ro.threads = std::max(1, plan_threads - 1);
     // RefineLayout keeps the scene's k: hand it the k this plan is for.
     geometry::Scene scene_k = scene;
@@ -525,11 +542,9 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   }
 
   // The bounds, joined here when they ran on threads of their own.
-  if (grid_thread.joinable() || continuous_thread.joinable()) phase("bound");
-  if (grid_thread.joinable()) grid_thread.join();
-  if (continuous_thread.joinable()) continuous_thread.join();
-  if (grid_error) std::rethrow_exception(grid_error);
-  if (continuous_error) std::rethrow_exception(continuous_error);
+  if (grid_thread.running() || continuous_thread.running()) phase("bound");
+  grid_thread.Join();
+  continuous_thread.Join();
   if (stop.stop_requested()) stopped = true;
   summary.lower_bound = std::max(summary.lower_bound, bounds.grid);
   if (!face)
@@ -550,7 +565,7 @@ PlanSummary PlanSetCover(const geometry::Scene& scene,
   // Next to the selection, the relaxed sets add to its peak; after it, they
   // replace it.
   summary.memory_estimate_bytes =
-      continuous_early
+      continuous_thread.started()
           ? summary.memory_estimate_bytes + continuous_bytes
           : std::max(summary.memory_estimate_bytes, fixed_bytes + continuous_bytes);
 
