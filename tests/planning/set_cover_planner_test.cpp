@@ -119,56 +119,65 @@ TEST(SetCoverPlanner, LayoutPassesTheCheckWithZeroUncovered) {
   EXPECT_GT(s.min_margin_m, 0.0);
 }
 
-// The bounds run on threads of their own next to the refinement: a stop
-// during the refinement reaches them too (the plan returns, stopped, with its
-// complete layout), and the progress sink is only ever called from the
-// planner's thread (its contract).
+// The seed lab with a 60 s budget for the continuous bound, which starts next
+// to the selection and, left alone, keeps refining for over 10 s there: a
+// plan that returns within a few seconds has stopped it.
+struct SeedLabLongBound {
+  geometry::Scene scene = geometry::LoadScene(std::string(VANTAGE_SOURCE_DIR) +
+                                              "/examples/seed-lab/scene.yaml");
+  coverage::CoverageEngine engine = coverage::MakeEngine(scene);
+  SetCoverPlanOptions options = [] {
+    SetCoverPlanOptions o;
+    o.bound_time_limit_s = 60;
+    o.threads = 2;
+    return o;
+  }();
+};
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// A stop during the refinement reaches the bound threads too (the plan
+// returns, stopped, with its complete layout), and the progress sink is only
+// ever called from the planner's thread (its contract).
 TEST(SetCoverPlanner, StopDuringTheRefinementKeepsACompleteLayout) {
-  const geometry::Scene scene = testing::CornerScene();
-  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
-  SetCoverPlanOptions o = CornerRefineOptions();
-  o.bound_time_limit_s = 600;
+  const SeedLabLongBound lab;
   StopToken stop;
   const std::thread::id planner_thread = std::this_thread::get_id();
   int calls = 0, other_thread_calls = 0;
   bool saw_refine = false;
-  const PlanSummary s = PlanSetCover(scene, engine, o, stop, [&](const Progress& p) {
-    ++calls;
-    if (std::this_thread::get_id() != planner_thread) ++other_thread_calls;
-    if (p.phase == "refine" && !saw_refine) {
-      saw_refine = true;
-      stop.RequestStop();
-    }
-  });
+  const auto start = std::chrono::steady_clock::now();
+  const PlanSummary s =
+      PlanSetCover(lab.scene, lab.engine, lab.options, stop, [&](const Progress& p) {
+        ++calls;
+        if (std::this_thread::get_id() != planner_thread) ++other_thread_calls;
+        if (p.phase == "refine" && !saw_refine) {
+          saw_refine = true;
+          stop.RequestStop();
+        }
+      });
+  EXPECT_LT(SecondsSince(start), 8.0);
   ASSERT_TRUE(saw_refine);
   EXPECT_GT(calls, 0);
   EXPECT_EQ(other_thread_calls, 0);
   EXPECT_EQ(s.status, PlanSummary::Status::kStopped);
   EXPECT_EQ(s.uncovered, 0u);
   EXPECT_LE(s.lower_bound, s.cameras);
-  const Evaluation ev = EvaluateLayout(scene, s.layout);
+  const Evaluation ev = EvaluateLayout(lab.scene, s.layout);
   EXPECT_TRUE(ev.all_k_covered());
 }
 
 // An exception out of the plan (here: the checkpoint sink's, on the first
-// cover) abandons the continuous bound already running next to the
-// selection instead of waiting out its budget (60 s here; on the seed lab it
-// keeps refining for over 10 s when left alone).
+// cover) abandons the bound threads instead of waiting out their budgets.
 TEST(SetCoverPlanner, AnExceptionAbandonsTheBoundThreads) {
-  const geometry::Scene scene = geometry::LoadScene(std::string(VANTAGE_SOURCE_DIR) +
-                                                    "/examples/seed-lab/scene.yaml");
-  const coverage::CoverageEngine engine = coverage::MakeEngine(scene);
-  SetCoverPlanOptions o;
-  o.bound_time_limit_s = 60;
-  o.threads = 2;
+  const SeedLabLongBound lab;
   StopToken stop;
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_THROW(PlanSetCover(scene, engine, o, stop, {},
+  EXPECT_THROW(PlanSetCover(lab.scene, lab.engine, lab.options, stop, {},
                             [](const Layout&) { throw std::runtime_error("disk full"); }),
                std::runtime_error);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 8.0);
+  EXPECT_LT(SecondsSince(start), 8.0);
 }
 
 // One thread (the bounds after the selection and the refinement, in turn) or
