@@ -99,14 +99,22 @@ void BM_WarpReference(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The instruction set of range 3 (1 SSE2, 2 AVX2); false (the benchmark
+// skipped) when this CPU lacks it.
+bool IsaOrSkip(benchmark::State& state, MedianIsa* isa) {
+  *isa = static_cast<MedianIsa>(state.range(3));
+  if (*isa == MedianIsa::kAvx2 && !detail::MedianAvx2Available()) {
+    state.SkipWithError("no AVX2 on this CPU");
+    return false;
+  }
+  return true;
+}
+
 // Range 3: the instruction set (1 SSE2, 2 AVX2).
 void BM_MedianInto(benchmark::State& state) {
   Setup x(state, 5, true);
-  const auto isa = static_cast<MedianIsa>(state.range(3));
-  if (isa == MedianIsa::kAvx2 && !detail::MedianAvx2Available()) {
-    state.SkipWithError("no AVX2 on this CPU");
-    return;
-  }
+  MedianIsa isa;
+  if (!IsaOrSkip(state, &isa)) return;
   DepthImage out;
   for (auto _ : state) {
     Stabiliser::Median(x.warped, 5, static_cast<MedianMode>(state.range(2)), &out, isa);
@@ -142,11 +150,8 @@ void BM_Stabilise(benchmark::State& state) {
 void BM_StabiliseInto(benchmark::State& state) {
   Setup x(state, 5, true);
   const auto mode = static_cast<MedianMode>(state.range(2));
-  const auto isa = static_cast<MedianIsa>(state.range(3));
-  if (isa == MedianIsa::kAvx2 && !detail::MedianAvx2Available()) {
-    state.SkipWithError("no AVX2 on this CPU");
-    return;
-  }
+  MedianIsa isa;
+  if (!IsaOrSkip(state, &isa)) return;
   DepthImage out, warped;
   for (auto _ : state) {
     x.s.Warp(x.f.image, x.f.world_T_current, &warped);
