@@ -23,6 +23,9 @@ endfunction()
 vantage_bench_main(vantage_bench_set_cover set_cover_bench.cpp)
 vantage_bench_main(vantage_bench_cover_bound cover_bound_bench.cpp)
 vantage_bench_main(vantage_bench_colgen colgen_bound_bench.cpp)
+# CBC with its cuts on a dumped restricted problem: the LP bound against the optimum.
+vantage_bench_main(vantage_bench_cover_exact cover_exact_bench.cpp)
+target_link_libraries(vantage_bench_cover_exact PRIVATE PkgConfig::CBC)
 # Self-calibration solver cost per LM iteration (5 and 50 cameras).
 vantage_bench(vantage_bench_calibration SOURCES calibration_bench.cpp
               LIBS vantage::calibration)

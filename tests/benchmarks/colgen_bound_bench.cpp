@@ -1,5 +1,5 @@
 // The column-generation LP bound (colgen_bound.hpp) on a dumped planner instance
-// (binary SparseCover, see /tmp/dumps/README.md): bound against time, round by
+// (binary SparseCover, planner_dump.hpp): bound against time, round by
 // round. The seed cover is GreedyCover's (its time is reported apart).
 // Usage: colgen_bound_bench DUMP [time limit s (15)] [upper bound (0 = none)]
 //        [threads (2)] [smoothing] [columns per round] [row generation 0/1]
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "planner_dump.hpp"
 #include "vantage/planning/colgen_bound.hpp"
 #include "vantage/planning/cover_bound.hpp"
 #include "vantage/planning/sparse_cover.hpp"
@@ -23,32 +24,7 @@ namespace {
 
 using namespace vantage::planning;
 
-template <typename T>
-void ReadArray(std::ifstream& in, T* data, size_t count, const std::string& path) {
-  in.read(reinterpret_cast<char*>(data), static_cast<std::streamsize>(count * sizeof(T)));
-  if (!in) throw std::runtime_error(path + ": truncated");
-}
-
-// u32 num_rows, u64 num_cols, u64 nnz, u64 col_start[num_cols + 1],
-// u32 col_rows[nnz], i32 demand[num_rows]; little endian (as this host).
-SparseCover LoadDump(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  SparseCover p;
-  uint64_t cols = 0, nnz = 0;
-  ReadArray(in, &p.num_rows, 1, path);
-  ReadArray(in, &cols, 1, path);
-  ReadArray(in, &nnz, 1, path);
-  p.col_start.resize(cols + 1);
-  p.col_rows.resize(nnz);
-  p.demand.resize(p.num_rows);
-  ReadArray(in, p.col_start.data(), cols + 1, path);
-  ReadArray(in, p.col_rows.data(), nnz, path);
-  ReadArray(in, p.demand.data(), p.num_rows, path);
-  if (const std::string e = p.validate(); !e.empty())
-    throw std::runtime_error(path + ": " + e);
-  return p;
-}
+using bench::LoadPlannerDump;
 
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -66,7 +42,7 @@ int main(int argc, char** argv) {
   }
   try {
     auto t = std::chrono::steady_clock::now();
-    const SparseCover p = LoadDump(argv[1]);
+    const SparseCover p = LoadPlannerDump(argv[1]);
     std::printf("%s: %u rows x %zu cols, %zu nnz, load %.2f s\n", argv[1], p.num_rows,
                 p.num_cols(), p.nnz(), Since(t));
     t = std::chrono::steady_clock::now();

@@ -25,12 +25,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <exception>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "../planning/or_library.hpp"
+#include "planner_dump.hpp"
 #include "vantage/planning/rwls.hpp"
 #include "vantage/planning/sparse_cover.hpp"
 
@@ -107,24 +109,15 @@ SparseCover HypercubeCycles(int k) {
 
 using vantage::planning::testing::ReadOrLibraryFile;
 
-// A planner dump (see the header comment). Empty problem when unreadable.
+// A planner dump (planner_dump.hpp). Empty problem when unreadable (RunDump
+// reports it).
 SparseCover ReadDump(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return {};
-  SparseCover p;
-  uint64_t cols = 0, nnz = 0;
-  bool ok = std::fread(&p.num_rows, 4, 1, f) == 1 && std::fread(&cols, 8, 1, f) == 1 &&
-            std::fread(&nnz, 8, 1, f) == 1;
-  if (ok) {
-    p.col_start.resize(cols + 1);
-    p.col_rows.resize(nnz);
-    p.demand.resize(p.num_rows);
-    ok = std::fread(p.col_start.data(), 8, cols + 1, f) == cols + 1 &&
-         std::fread(p.col_rows.data(), 4, nnz, f) == nnz &&
-         std::fread(p.demand.data(), 4, p.num_rows, f) == p.num_rows;
+  try {
+    return bench::LoadPlannerDump(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return {};
   }
-  std::fclose(f);
-  return ok ? p : SparseCover{};
 }
 
 struct Curve {
