@@ -28,6 +28,8 @@ constexpr size_t kInitialRowsDivisor = 20;
 constexpr int kCorePatience = 20;
 constexpr double kMaxReserveShare = 0.2;
 constexpr double kCoreStepMin = 1e-4;
+// The core's step aims at most this many times the best L so far (plus 1).
+constexpr double kCoreTargetCap = 2.0;
 
 struct Candidate {
   double reduced_cost;
@@ -516,7 +518,11 @@ struct CorePhase {
         core = BuildCore(problem, pricer.reduced(), options.core_columns_per_row);
         continue;
       }
-      const double step = lambda * std::max(1e-3, target - value) / norm;
+      // The target is capped at kCoreTargetCap x the best L: a cover far
+      // above the LP (a greedy one) would make every step too long.
+      const double aim =
+          std::min(target, kCoreTargetCap * static_cast<double>(best()) + 1.0);
+      const double step = lambda * std::max(1e-3, aim - value) / norm;
       for (uint32_t r = 0; r < m; ++r) u[r] = std::max(0.0, u[r] + step * g[r]);
     }
   }

@@ -92,16 +92,19 @@ struct ColgenOptions {
   // core (per row its core_columns_per_row (>= 1) + demand - 1 columns of
   // least reduced cost, plus up to 20000 columns of reduced cost < 0.1),
   // step = f (target - L_core) / |g|^2 towards upper_bound (else the first
-  // seed that is a cover, else 1.05 L + 1), f starting at core_step ((0, 2])
-  // and halved after 20 steps without a better L_core; every
-  // core_pricing_period (>= 1) steps a full pricing pass (a valid L) rebuilds
-  // the core. The master pays off on small and mid-size problems, the core
+  // seed that is a cover, else 1.05 L + 1), capped at 2 L + 1 (L the best so
+  // far: a greedy cover far above the LP made the steps too long), f starting
+  // at core_step ((0, 2]) and halved after 20 steps without a better L_core;
+  // every core_pricing_period (>= 1) steps a full pricing pass (a valid L)
+  // rebuilds the core. The master pays off on small and mid-size problems, the core
   // phase on the largest: simplex_time_share 0 = auto, 0.6 up to
   // kColgenLargeNnz list entries, 0.2 above (best on the planner's r10.4 and
   // hall.6 dumps). Off = the master only, up to the time limit.
   bool core_subgradient = true;
   double simplex_time_share = 0.0;
-  double core_step = 0.1;
+  // 1 (with the cap): the hall's final R (2.2 x 10^8 nonzeros) gets 111 in
+  // 40 s, against 96 with 0.1 and no cap (docs/performance.md, session 10).
+  double core_step = 1.0;
   int core_pricing_period = 30;
   int core_columns_per_row = 2;
   // Upper limit on rounds (>= 1).
