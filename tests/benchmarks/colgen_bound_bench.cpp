@@ -10,8 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <stdexcept>
+#include <exception>
 #include <string>
 #include <vector>
 

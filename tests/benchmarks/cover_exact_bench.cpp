@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
                 p.nnz());
     const RwlsResult cover = SolveRwls(p, Transpose(p), {}, ro);
     std::printf("RWLS cover of R: %zu columns in %.1f s\n", cover.best.size(),
-                ro.time_limit_s);
+                cover.seconds);
     std::fflush(stdout);
 
     const int cols = static_cast<int>(p.num_cols());

@@ -26,7 +26,6 @@
 #include <cstdlib>
 #include <ctime>
 #include <exception>
-#include <fstream>
 #include <random>
 #include <string>
 #include <vector>

@@ -96,14 +96,14 @@ struct ColgenOptions {
   // far: a greedy cover far above the LP made the steps too long), f starting
   // at core_step ((0, 2]) and halved after 20 steps without a better L_core;
   // every core_pricing_period (>= 1) steps a full pricing pass (a valid L)
-  // rebuilds the core. The master pays off on small and mid-size problems, the core
-  // phase on the largest: simplex_time_share 0 = auto, 0.6 up to
+  // rebuilds the core. The master pays off on small and mid-size problems,
+  // the core phase on the largest: simplex_time_share 0 = auto, 0.6 up to
   // kColgenLargeNnz list entries, 0.2 above (best on the planner's r10.4 and
   // hall.6 dumps). Off = the master only, up to the time limit.
   bool core_subgradient = true;
   double simplex_time_share = 0.0;
   // 1 (with the cap): the hall's final R (2.2 x 10^8 nonzeros) gets 111 in
-  // 40 s, against 96 with 0.1 and no cap (docs/performance.md, session 10).
+  // 40 s, against 99 with 0.1 and no cap (docs/performance.md, session 10).
   double core_step = 1.0;
   int core_pricing_period = 30;
   int core_columns_per_row = 2;

@@ -105,8 +105,9 @@ struct RowGenerationOptions {
   double bound_time_limit_s = 10.0;  // the LP/Lagrangian bound of the final R
   // ... and of a final R of more than large_bound_nnz nonzeros (a hall's
   // 2 x 10^8: its subgradient needs longer to settle; measured 88-91 in 10 s,
-  // 94-95 in 25 s and 96 in 40 s, docs/performance.md sessions 8 and 9; it
-  // runs next to the refinement, so the hall still plans in ~100 s).
+  // 94-95 in 25 s and 96 in 40 s with the earlier core step, 104 in 40 s
+  // with today's, docs/performance.md sessions 8-10; it runs next to the
+  // refinement, so the hall still plans in ~100 s).
   size_t large_bound_nnz = 100'000'000;
   double large_bound_time_limit_s = 40.0;
   // Hand the final bound of R to the caller instead of computing it before
